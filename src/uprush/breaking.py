@@ -1,0 +1,90 @@
+"""Wave-breaking detector: an overturning free surface.
+
+A wave breaks when its front overturns: a jet of water is thrown forward and
+there is air *under* water.  At every sample the fluid is rasterised on columns of
+width dx (per dx-wide strip across the tank in 3-D) and cells of height dx; a column
+has overturned if, going down from its top, it holds at least ``min_jet`` occupied
+cells (the jet), then an empty gap of at least ``min_gap`` cells, then fluid again
+above the bed.  Only particles with at least 4 fluid neighbours (part of the body,
+not spray) count, and the strip within ``exclude`` of the paddle is ignored.
+
+A run is classified from the first overturning time t_b and the time of maximum
+run-up t_R:
+
+* ``none``      no overturning,
+* ``runup``     t_b <= t_R: the wave breaks while running up,
+* ``washback``  t_b > t_R: it breaks in the backwash.
+
+The same two regimes separate Synolakis' (1986) run-up breaking limit
+H/D = 0.479 cot(beta)^(-10/9) (Eq. 20 of Shadloo et al.) from Pedersen & Gjevik's
+(1983) washback limit H/D = 0.8183 cot(beta)^(-10/9) (Eq. 19): see the README.
+"""
+
+import numba as nb
+import numpy as np
+
+MIN_BODY_NEIGHBOURS = 4
+
+
+def pedersen_gjevik_limit(beta_deg):
+    """Eq. 19: H/D above which a wave breaks in the backwash."""
+    return 0.8183 * (1.0 / np.tan(np.radians(beta_deg))) ** (-10.0 / 9.0)
+
+
+def synolakis_limit(beta_deg):
+    """Eq. 20: H/D above which a wave first breaks during run-up."""
+    return 0.479 * (1.0 / np.tan(np.radians(beta_deg))) ** (-10.0 / 9.0)
+
+
+@nb.njit(cache=True)
+def overturned_column(pos, nnb, dx, x_min, x_max, y_max, z_max, min_jet, min_gap):
+    """(x, z) of the first overturned column, or (nan, nan)."""
+    nx = int((x_max - x_min) / dx) + 1
+    ny = int(y_max / dx) + 1
+    nz = int(z_max / dx) + 1
+    occ = np.zeros((nx, ny, nz), dtype=np.bool_)
+    for i in range(pos.shape[0]):
+        if nnb[i] < MIN_BODY_NEIGHBOURS:
+            continue
+        ix = int((pos[i, 0] - x_min) / dx)
+        iy = int(pos[i, 1] / dx)
+        iz = int(pos[i, 2] / dx)
+        if 0 <= ix < nx and 0 <= iy < ny and 0 <= iz < nz:
+            occ[ix, iy, iz] = True
+    for ix in range(nx):
+        for iy in range(ny):
+            iz = nz - 1
+            while iz >= 0 and not occ[ix, iy, iz]:
+                iz -= 1
+            top = iz
+            while iz >= 0 and occ[ix, iy, iz]:
+                iz -= 1
+            jet = top - iz
+            gap_top = iz
+            while iz >= 0 and not occ[ix, iy, iz]:
+                iz -= 1
+            gap = gap_top - iz
+            if top >= 0 and iz >= 0 and jet >= min_jet and gap >= min_gap:
+                return x_min + (ix + 0.5) * dx, (top + 0.5) * dx
+    return np.nan, np.nan
+
+
+class BreakingDetector:
+    """Records the first overturning (time and place) of a run."""
+
+    def __init__(self, dx, x_min, x_max, width, z_max, min_jet=2, min_gap=3):
+        self.args = (dx, x_min, x_max, width, z_max, min_jet, min_gap)
+        self.t_break = None
+        self.where = None
+
+    def update(self, t, pos, nnb):
+        if self.t_break is not None:
+            return
+        x, z = overturned_column(pos, nnb, *self.args)
+        if np.isfinite(x):
+            self.t_break, self.where = t, (float(x), float(z))
+
+    def regime(self, t_runup):
+        if self.t_break is None:
+            return "none"
+        return "runup" if self.t_break <= t_runup else "washback"

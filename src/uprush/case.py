@@ -1,0 +1,244 @@
+"""Case files: a TOML file validated by pydantic, every field defaulted from the paper.
+
+A case has six sections; every value is SI.  Unknown keys are rejected with the
+list of allowed names, and out-of-range values name the field and the range.
+``resolve`` turns a case into the derived numbers the solver needs (h, c0, K,
+tank sizes, end time), which ``summary.json`` records next to the case.
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import asdict, dataclass
+from importlib import resources
+from pathlib import Path
+from typing import Literal, Optional
+
+import tomli_w
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+
+from .tank import auto_height, auto_l1, runup_law
+from .wavemaker import Goring
+
+
+class _Section(BaseModel):
+    model_config = ConfigDict(extra="forbid", validate_assignment=True)
+
+
+class TankSpec(_Section):
+    depth: float = Field(0.4, gt=0.0, le=100.0, description="still-water depth D (m)")
+    beach_angle_deg: float = Field(20.0, ge=1.0, le=60.0, description="beach slope beta (degrees)")
+    width: float = Field(0.4, gt=0.0, le=100.0, description="tank width W (m), 3-D only")
+    l1: Optional[float] = Field(None, gt=0.0, description="constant-depth length (m); default S + L/2")
+    height: Optional[float] = Field(None, gt=0.0, description="tank height (m); default D + 1.5 R_law + 4 dx")
+
+
+class WaveSpec(_Section):
+    height_ratio: float = Field(0.1, gt=0.0, le=0.78, description="solitary-wave height H/D")
+    settle_time: float = Field(3.0, ge=0.0, le=60.0, description="wait before the paddle starts (s)")
+
+
+class ParticleSpec(_Section):
+    spacing: float = Field(0.02, gt=0.0, le=1.0, description="initial particle spacing dx (m)")
+    h_factor: float = Field(1.3, ge=1.0, le=2.0, description="smoothing length h / dx")
+
+
+class PhysicsSpec(_Section):
+    viscosity: Literal["sps", "artificial", "laminar"] = Field("sps", description="viscous model")
+    nu: float = Field(1.0e-6, ge=0.0, le=1.0, description="kinematic viscosity (m^2/s)")
+    alpha: float = Field(0.01, ge=0.0, le=1.0, description="artificial-viscosity coefficient")
+    smagorinsky: float = Field(0.12, ge=0.0, le=1.0, description="Smagorinsky constant Cs")
+    blin: float = Field(6.6e-4, ge=0.0, le=1.0, description="isotropic SPS constant C_I")
+    density_diffusion: bool = Field(False, description="Molteni-Colagrossi delta-SPH term")
+    delta: float = Field(0.1, ge=0.0, le=1.0, description="density-diffusion coefficient")
+    rho0: float = Field(1000.0, gt=0.0, description="reference density (kg/m^3)")
+    g: float = Field(9.81, gt=0.0, description="gravity (m/s^2)")
+    c0: Optional[float] = Field(None, gt=0.0, description="sound speed (m/s); default c0_factor x u_ref")
+    c0_factor: float = Field(10.0, ge=3.0, le=100.0, description="c0 / largest expected speed")
+    wall_spacing_ratio: float = Field(1.0, ge=1.0, le=4.0, description="dx / wall-particle spacing")
+    wall_k_factor: float = Field(1.0, gt=0.0, le=100.0, description="Monaghan-Kajtar K / u_ref^2")
+
+
+class TimeSpec(_Section):
+    cfl: float = Field(0.3, gt=0.0, le=1.0, description="Courant number")
+    end_time: Optional[float] = Field(None, gt=0.0, description="simulated end time (s); default: after run-up")
+    max_steps: Optional[int] = Field(None, gt=0, description="stop after this many steps")
+
+
+class OutputSpec(_Section):
+    snapshot_interval: float = Field(0.5, gt=0.0, description="simulated time between particle snapshots (s)")
+    sample_interval: float = Field(0.01, gt=0.0, description="simulated time between diagnostics samples (s)")
+    gauges: list[float] = Field(default_factory=list, description="x of free-surface gauges (m)")
+    runup_min_neighbours: int = Field(10, ge=0, le=200, description="neighbours a run-up particle needs")
+
+
+class Case(_Section):
+    name: str = Field("case", min_length=1, max_length=80, pattern=r"^[A-Za-z0-9_.-]+$")
+    dim: Literal[2, 3] = 3
+    tank: TankSpec = Field(default_factory=TankSpec)
+    wave: WaveSpec = Field(default_factory=WaveSpec)
+    particles: ParticleSpec = Field(default_factory=ParticleSpec)
+    physics: PhysicsSpec = Field(default_factory=PhysicsSpec)
+    time: TimeSpec = Field(default_factory=TimeSpec)
+    output: OutputSpec = Field(default_factory=OutputSpec)
+
+    @model_validator(mode="after")
+    def _resolvable(self):
+        dx = self.particles.spacing
+        D = self.tank.depth
+        if D < 4 * dx:
+            raise ValueError(f"tank.depth = {D} must span at least 4 particles (>= {4 * dx:g} m at particles.spacing = {dx})")
+        if self.dim == 3 and self.tank.width < 4 * dx:
+            raise ValueError(f"tank.width = {self.tank.width} must span at least 4 particles (>= {4 * dx:g} m)")
+        if self.tank.height is not None and self.tank.height <= D + 2 * dx:
+            raise ValueError(f"tank.height = {self.tank.height} must exceed tank.depth + 2 dx = {D + 2 * dx:g} m")
+        return self
+
+    def to_toml(self) -> str:
+        return tomli_w.dumps(self.model_dump(mode="json", exclude_none=True))
+
+
+class CaseError(ValueError):
+    """A case that cannot be run; ``problems`` has one message per field."""
+
+    def __init__(self, problems: list[str]):
+        self.problems = problems
+        super().__init__("invalid case:\n" + "\n".join(f"  - {p}" for p in problems))
+
+
+def _allowed(model: type[BaseModel], loc: tuple) -> list[str]:
+    for part in loc[:-1]:
+        field = model.model_fields.get(part)
+        if field is None or not isinstance(field.annotation, type) or not issubclass(field.annotation, BaseModel):
+            return []
+        model = field.annotation
+    return sorted(model.model_fields)
+
+
+def _explain(err: ValidationError) -> list[str]:
+    problems = []
+    for e in err.errors():
+        loc = tuple(str(p) for p in e["loc"])
+        where = ".".join(loc) or "case"
+        if e["type"] == "extra_forbidden":
+            problems.append(f"{where}: unknown key; allowed here: {', '.join(_allowed(Case, loc))}")
+        else:
+            value = e.get("input")
+            shown = "" if isinstance(value, dict) else f" (got {value!r})"
+            problems.append(f"{where}: {e['msg']}{shown}")
+    return problems
+
+
+def from_dict(data: dict) -> Case:
+    """Validate a case dictionary; raise ``CaseError`` listing every problem."""
+    try:
+        return Case.model_validate(data)
+    except ValidationError as err:
+        raise CaseError(_explain(err)) from None
+
+
+def builtin_names() -> list[str]:
+    return sorted(p.name[:-5] for p in resources.files("uprush.cases").iterdir() if p.name.endswith(".toml"))
+
+
+def load(name_or_path: str | Path) -> Case:
+    """Load a built-in case by name or a TOML file by path."""
+    path = Path(name_or_path)
+    if path.suffix != ".toml" and str(name_or_path) in builtin_names():
+        text = resources.files("uprush.cases").joinpath(f"{name_or_path}.toml").read_text()
+    elif path.is_file():
+        text = path.read_text()
+    else:
+        raise CaseError([f"case: {name_or_path!r} is neither a file nor a built-in case ({', '.join(builtin_names())})"])
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as err:
+        raise CaseError([f"{name_or_path}: malformed TOML: {err}"]) from None
+    return from_dict(data)
+
+
+def _parse_value(text: str):
+    try:
+        return tomllib.loads(f"v = {text}")["v"]
+    except tomllib.TOMLDecodeError:
+        return text
+
+
+def apply_overrides(case: Case, settings: list[str]) -> Case:
+    """Apply ``section.key=value`` overrides (values in TOML syntax, bare strings allowed)."""
+    data = case.model_dump(mode="json", exclude_none=True)
+    problems = []
+    for item in settings:
+        if "=" not in item:
+            problems.append(f"--set {item!r}: expected key=value, e.g. wave.height_ratio=0.2")
+            continue
+        key, text = item.split("=", 1)
+        parts = key.strip().split(".")
+        node = data
+        for p in parts[:-1]:
+            node = node.setdefault(p, {})
+            if not isinstance(node, dict):
+                problems.append(f"--set {key}: {p} is not a section")
+                break
+        else:
+            node[parts[-1]] = _parse_value(text.strip())
+    if problems:
+        raise CaseError(problems)
+    return from_dict(data)
+
+
+@dataclass(frozen=True)
+class Resolved:
+    """Numbers derived from a case: what the solver actually uses."""
+
+    H: float
+    h: float
+    c0: float
+    u_ref: float
+    mk_k: float
+    l1: float
+    height: float
+    runup_law_R_over_D: float
+    paddle_start: float
+    paddle_duration: float
+    end_time: float
+
+    def as_dict(self):
+        return asdict(self)
+
+
+def resolve(case: Case) -> Resolved:
+    """Derive h, c0, K, tank sizes and the end time; check the wave fits the tank."""
+    D = case.tank.depth
+    H = case.wave.height_ratio * D
+    dx = case.particles.spacing
+    g = case.physics.g
+    beta = case.tank.beach_angle_deg
+    R_law = runup_law(case.wave.height_ratio, beta)
+    # largest expected speed: the wave celerity, or the ballistic speed to climb the run-up
+    u_ref = max(math.sqrt(g * (D + H)), math.sqrt(2.0 * g * R_law * D))
+    c0 = case.physics.c0 or case.physics.c0_factor * u_ref
+    l1 = case.tank.l1 if case.tank.l1 is not None else auto_l1(H, D, g)
+    l1 = math.ceil(l1 / dx - 1e-9) * dx
+    height = case.tank.height if case.tank.height is not None else auto_height(H, D, beta, dx)
+    wave = Goring(H, D, g, t_start=case.wave.settle_time)
+    problems = []
+    if height < D + R_law * D:
+        problems.append(f"tank.height = {height:g} m is below still water + law run-up {D + R_law * D:.3g} m")
+    if l1 < wave.travel + 4 * dx:
+        problems.append(f"tank.l1 = {l1:g} m is shorter than the paddle travel + 4 dx = {wave.travel + 4 * dx:.3g} m")
+    if problems:
+        raise CaseError(problems)
+    if case.time.end_time is not None:
+        end = case.time.end_time
+    else:
+        # crest leaves the paddle at t_mid, crosses l1 and the wet beach at C, climbs and falls back
+        tb = math.tan(math.radians(beta))
+        climb = math.sqrt(2.0 * R_law * D / g) / math.sin(math.radians(beta))
+        end = wave.t_mid + (l1 + D / tb) / wave.celerity + 2.0 * climb + 0.5
+    return Resolved(
+        H=H, h=case.particles.h_factor * dx, c0=c0, u_ref=u_ref,
+        mk_k=case.physics.wall_k_factor * u_ref * u_ref, l1=l1, height=height,
+        runup_law_R_over_D=R_law, paddle_start=wave.t_start, paddle_duration=wave.duration, end_time=end,
+    )

@@ -1,0 +1,47 @@
+"""Integral and extreme diagnostics of the fluid.
+
+* kinetic energy  E_k = 1/2 m sum |v|^2,  potential energy E_p = m g sum z
+  (the initial E_p is subtracted so E_p starts at zero);
+* mass m N and volume sum m / rho (continuity conserves mass exactly; the volume
+  shows the compression);
+* u_max = max |v| and omega_max = max |curl v| over particles attached to the
+  body (at least N neighbours, as for the run-up gauge);
+* free-surface elevation at gauge x_g: top of the highest attached particle
+  within dx of x_g, plus dx/2, minus D.
+"""
+
+import numpy as np
+
+from .velocity_gradient import vorticity_magnitude
+
+
+def energies(model):
+    m = model.mass
+    g = model.case.physics.g
+    ek = 0.5 * m * float((model.vel**2).sum())
+    ep = m * g * float(model.pos[:, 2].sum())
+    return ek, ep
+
+
+def extremes(model, nmin):
+    """(u_max, omega_max) over attached particles; vorticity from a fresh gradient pass."""
+    attached = model.nnb >= nmin
+    if not attached.any():
+        return 0.0, 0.0
+    speed = np.sqrt((model.vel[attached] ** 2).sum(axis=1)).max()
+    grad = model.compute_gradient()
+    omega = vorticity_magnitude(grad[attached]).max()
+    return float(speed), float(omega)
+
+
+def surface_elevation(model, x_gauges, nmin):
+    """eta at each gauge x (nan where no attached fluid is under it)."""
+    dx = model.case.particles.spacing
+    out = []
+    attached = model.nnb >= nmin
+    x = model.pos[attached, 0]
+    z = model.pos[attached, 2]
+    for xg in x_gauges:
+        sel = np.abs(x - xg) < dx
+        out.append(float(z[sel].max() + 0.5 * dx - model.case.tank.depth) if sel.any() else float("nan"))
+    return out

@@ -1,0 +1,118 @@
+"""Rates of change of the fluid particles: continuity, momentum and wall forces.
+
+Continuity (Shadloo et al. Eq. 14) and momentum (Eq. 15, with the pressure term
+carrying the minus sign of -grad(p)/rho, which the paper drops):
+
+    d rho_i / dt = sum_j m_j v_ij . grad_i W_ij  [+ density diffusion]
+    d v_i / dt   = -sum_j m_j (p_i/rho_i^2 + p_j/rho_j^2) grad_i W_ij
+                   + viscous terms + wall forces + g.
+
+``build_rates`` is a factory: it compiles one loop per (viscosity, diffusion)
+choice, so the inner loop calls the chosen physics directly with no model
+branches (the GPUSPH approach of compile-time model selection).  The per-pair
+physics lives in plain ``njit`` functions in ``viscosity``, ``boundary`` and
+``density_diffusion`` and is shared by every driver.
+"""
+
+import functools
+
+import numba as nb
+
+from . import boundary, density_diffusion, viscosity
+from . import params as P
+from .kernels import wendland_f
+from .neighbours import row_range
+
+VISCOSITY = {"artificial": viscosity.artificial, "laminar": viscosity.laminar, "sps": viscosity.sps}
+# Wall particles carry no SPS stress: against walls the SPS model uses the laminar term.
+WALL_VISCOSITY = {"artificial": viscosity.artificial, "laminar": viscosity.laminar, "sps": viscosity.laminar}
+
+
+@functools.cache
+def build_rates(model: str, diffusion: bool):
+    """Compile the rate loop for viscosity ``model`` with or without density diffusion.
+
+    The returned function fills ``drho``, ``acc`` (gravity included) and ``nnb``
+    (fluid neighbours within 2h) for the fluid particles, given the sorted fluid
+    arrays and their cell table, and the sorted wall arrays and theirs (same grid).
+    """
+    visc = VISCOSITY[model]
+    wall_visc = WALL_VISCOSITY[model]
+    diff = density_diffusion.molteni_colagrossi if diffusion else density_diffusion.none
+    wall_force = boundary.monaghan_kajtar
+
+    @nb.njit(parallel=True, fastmath=True)
+    def rates(pos, vel, rho, pr, tau, cells, cstart, wpos, wvel, wstart, nx, ny, nz, prm, drho, acc, nnb):
+        h = prm[P.H]
+        alpha = prm[P.ALPHA]
+        m = prm[P.MASS]
+        mw = prm[P.WALL_MASS]
+        gz = prm[P.GZ]
+        r2max = 4.0 * h * h
+        for i in nb.prange(pos.shape[0]):
+            xi = pos[i, 0]
+            yi = pos[i, 1]
+            zi = pos[i, 2]
+            vxi = vel[i, 0]
+            vyi = vel[i, 1]
+            vzi = vel[i, 2]
+            rhoi = rho[i]
+            pri = pr[i]
+            c = cells[i]
+            ix = c % nx
+            iy = (c // nx) % ny
+            iz = c // (nx * ny)
+            dr = 0.0
+            ax = 0.0
+            ay = 0.0
+            az = gz
+            n = 0
+            for jz in range(max(iz - 1, 0), min(iz + 2, nz)):
+                for jy in range(max(iy - 1, 0), min(iy + 2, ny)):
+                    first, last = row_range(cstart, ix, jy, jz, nx, ny)
+                    for j in range(first, last):
+                        dx = xi - pos[j, 0]
+                        dy = yi - pos[j, 1]
+                        dz = zi - pos[j, 2]
+                        r2 = dx * dx + dy * dy + dz * dz
+                        if r2 >= r2max or j == i:
+                            continue
+                        r = r2**0.5
+                        F = wendland_f(r, h, alpha)
+                        dvx = vxi - vel[j, 0]
+                        dvy = vyi - vel[j, 1]
+                        dvz = vzi - vel[j, 2]
+                        rhoj = rho[j]
+                        dr += m * F * (dvx * dx + dvy * dy + dvz * dz) + diff(r2, F, rhoi, rhoj, m, prm)
+                        sp = -m * (pri + pr[j]) * F
+                        vx, vy, vz = visc(i, j, dx, dy, dz, r2, F, dvx, dvy, dvz, rhoi, rhoj, m, tau, prm)
+                        ax += sp * dx + vx
+                        ay += sp * dy + vy
+                        az += sp * dz + vz
+                        n += 1
+                    first, last = row_range(wstart, ix, jy, jz, nx, ny)
+                    for k in range(first, last):
+                        dx = xi - wpos[k, 0]
+                        dy = yi - wpos[k, 1]
+                        dz = zi - wpos[k, 2]
+                        r2 = dx * dx + dy * dy + dz * dz
+                        if r2 >= r2max:
+                            continue
+                        r = r2**0.5
+                        F = wendland_f(r, h, alpha)
+                        fx, fy, fz = wall_force(dx, dy, dz, r2, r, prm)
+                        vx, vy, vz = wall_visc(
+                            i, k, dx, dy, dz, r2, F,
+                            vxi - wvel[k, 0], vyi - wvel[k, 1], vzi - wvel[k, 2],
+                            rhoi, rhoi, mw, tau, prm,
+                        )
+                        ax += fx + vx
+                        ay += fy + vy
+                        az += fz + vz
+            drho[i] = dr
+            acc[i, 0] = ax
+            acc[i, 1] = ay
+            acc[i, 2] = az
+            nnb[i] = n
+
+    return rates

@@ -1,0 +1,177 @@
+"""The model: particle state and physics, advanced by the Monaghan (1989) predictor-corrector.
+
+    predictor:  v* = v^n + dt/2 a(x^n, v^n, rho^n),  x* = x^n + dt/2 v^n,  rho* = rho^n + dt/2 D^n
+    corrector:  v^{n+1} = v^n + dt a(x*, v*, rho*),  x^{n+1} = x^n + dt (v^n + dt/2 a*),
+                rho^{n+1} = rho^n + dt D*
+
+(the corrector's half step followed by the extrapolation f^{n+1} = 2 f^{n+1/2} - f^n).
+Two force evaluations per step.  Time step (Monaghan 1992; Morris et al. 1997):
+
+    dt = min(CFL h / (c0 + |v|_max), CFL sqrt(h / |a|_max), 0.125 h^2 / (nu + nu_t,max)).
+
+The model knows no workflow: ``Simulation`` decides when to sample and write.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import eos
+from . import params as P
+from .case import Case, resolve
+from .forces import build_rates
+from .kernels import wendland_alpha
+from .neighbours import CellGrid, bin_particles
+from .tank import build_tank
+from .velocity_gradient import velocity_gradient
+from .viscosity import sps_stress
+from .wavemaker import Goring
+
+CELL_MARGIN = 1.1  # cell side / 2h: room for the half-step drift before re-binning
+
+
+class Model:
+    """Fluid and wall particles of one case and the physics that moves them."""
+
+    def __init__(self, case: Case):
+        self.case = case
+        self.resolved = r = resolve(case)
+        ph = case.physics
+        self.dim = case.dim
+        dx = case.particles.spacing
+        self.tank = build_tank(
+            dim=case.dim, dx=dx, D=case.tank.depth, H=r.H, beta_deg=case.tank.beach_angle_deg,
+            width=case.tank.width, l1=r.l1, height=r.height, wall_ratio=ph.wall_spacing_ratio,
+            rho0=ph.rho0, c0=r.c0, g=ph.g,
+        )
+        self.wave = Goring(r.H, case.tank.depth, ph.g, t_start=case.wave.settle_time)
+        self.mass = ph.rho0 * dx**self.dim
+        beta_w = ph.wall_spacing_ratio
+        self.prm = P.pack(
+            h=r.h, alpha=wendland_alpha(self.dim, r.h), mass=self.mass,
+            wall_mass=self.mass / beta_w ** (self.dim - 1), c0=r.c0, rho0=ph.rho0,
+            nu=ph.nu, alpha_av=ph.alpha, delta=ph.delta, mk_k=r.mk_k / beta_w ** (self.dim - 1),
+            gz=-ph.g, cs_dx2=(ph.smagorinsky * dx) ** 2, ci_dx2=ph.blin * dx * dx,
+        )
+        self.b = eos.tait_b(ph.rho0, r.c0)
+        self._rates = build_rates(ph.viscosity, ph.density_diffusion)
+        self.sps = ph.viscosity == "sps"
+
+        lo, hi = self.tank.bounds
+        hi = hi.copy()
+        hi[2] = 2.0 * self.tank.height  # room for splash above the tank
+        self.grid = CellGrid.covering(lo, hi, 2.0 * r.h * CELL_MARGIN, self.dim)
+
+        n = len(self.tank.fluid_pos)
+        self.pos = self.tank.fluid_pos.copy()
+        self.vel = np.zeros((n, 3))
+        self.rho = self.tank.fluid_rho.copy()
+        self.ids = np.arange(n)
+        self.wpos = self.tank.wall_pos.copy()
+        self.wvel = np.zeros_like(self.wpos)
+        self.w_piston = self.tank.wall_is_piston.copy()
+        self.w_x0 = self.wpos[:, 0].copy()  # rest x of each wall particle
+
+        self.acc = np.zeros((n, 3))
+        self.drho = np.zeros(n)
+        self.nnb = np.zeros(n, dtype=np.int64)
+        self.tau = np.zeros((n if self.sps else 1, 6))
+        self.grad = np.zeros((n, 3, 3))
+        self.nu_t_max = 0.0
+        self.t = 0.0
+        self.steps = 0
+        self._bin()
+        self.evaluate(self.pos, self.vel, self.rho, self.t)
+
+    # -- geometry ---------------------------------------------------------
+    @property
+    def n_fluid(self) -> int:
+        return len(self.pos)
+
+    @property
+    def n_wall(self) -> int:
+        return len(self.wpos)
+
+    def paddle(self, t):
+        """Paddle x position and velocity at time t."""
+        return self.tank.x_piston + float(self.wave.displacement(t)), float(self.wave.velocity(t))
+
+    def _move_piston(self, t):
+        xp, up = self.paddle(t)
+        sel = self.w_piston
+        self.wpos[sel, 0] = self.w_x0[sel] + (xp - self.tank.x_piston)
+        self.wvel[sel, 0] = up
+
+    def _bin(self):
+        """Sort fluid and wall particles by cell and keep the cell tables."""
+        self.cells, order, self.cstart = bin_particles(self.pos, self.grid)
+        for name in ("pos", "vel", "rho", "ids", "acc", "drho", "nnb"):
+            setattr(self, name, getattr(self, name)[order])
+        if self.sps:
+            self.tau = self.tau[order]
+        self.grad = self.grad[order]
+        _, worder, self.wstart = bin_particles(self.wpos, self.grid)
+        for name in ("wpos", "wvel", "w_piston", "w_x0"):
+            setattr(self, name, getattr(self, name)[worder])
+        self._binned_pos = self.pos.copy()
+
+    # -- physics ----------------------------------------------------------
+    def pressure(self, rho=None):
+        return eos.pressure(self.rho if rho is None else rho, self.case.physics.rho0, self.b)
+
+    def compute_gradient(self, pos=None, vel=None, rho=None):
+        """Velocity gradient of every fluid particle into ``self.grad``."""
+        nx, ny, nz = self.grid.shape
+        velocity_gradient(
+            self.pos if pos is None else pos, self.vel if vel is None else vel, self.rho if rho is None else rho,
+            self.cells, self.cstart, nx, ny, nz, self.prm, self.grad,
+        )
+        return self.grad
+
+    def evaluate(self, pos, vel, rho, t):
+        """Rates (drho, acc, nnb) for the given fluid state at time t."""
+        self._move_piston(t)
+        if self.sps:
+            self.compute_gradient(pos, vel, rho)
+            self.nu_t_max = sps_stress(self.grad, self.prm, self.tau)
+        pr = self.pressure(rho) / (rho * rho)
+        nx, ny, nz = self.grid.shape
+        self._rates(
+            pos, vel, rho, pr, self.tau, self.cells, self.cstart, self.wpos, self.wvel, self.wstart,
+            nx, ny, nz, self.prm, self.drho, self.acc, self.nnb,
+        )
+
+    def stable_dt(self) -> float:
+        """CFL, force and viscous limits on the time step (from the last evaluation)."""
+        h = self.prm[P.H]
+        cfl = self.case.time.cfl
+        vmax = float(np.sqrt((self.vel**2).sum(axis=1).max()))
+        amax = float(np.sqrt((self.acc**2).sum(axis=1).max()))
+        dt = cfl * h / (self.prm[P.C0] + vmax)
+        if amax > 0:
+            dt = min(dt, cfl * np.sqrt(h / amax))
+        nu = self.prm[P.NU] + self.nu_t_max
+        if nu > 0:
+            dt = min(dt, 0.125 * h * h / nu)
+        return dt
+
+    def step(self, dt: float):
+        """One predictor-corrector step of size dt: bin, rates at t^n, predictor, rates at t^n + dt/2, corrector."""
+        self._bin()
+        t = self.t
+        drift = dt * float(np.sqrt((self.vel**2).sum(axis=1).max()))
+        if drift > (CELL_MARGIN - 1.0) * 2.0 * self.prm[P.H]:
+            raise FloatingPointError(
+                f"time step {dt:.3g} s moves particles {drift:.3g} m in one step, more than the cell margin; "
+                "lower time.cfl"
+            )
+        self.evaluate(self.pos, self.vel, self.rho, t)
+        pos_h = self.pos + 0.5 * dt * self.vel
+        vel_h = self.vel + 0.5 * dt * self.acc
+        rho_h = self.rho + 0.5 * dt * self.drho
+        self.evaluate(pos_h, vel_h, rho_h, t + 0.5 * dt)
+        self.pos = self.pos + dt * (self.vel + 0.5 * dt * self.acc)
+        self.vel = self.vel + dt * self.acc
+        self.rho = self.rho + dt * self.drho
+        self.t = t + dt
+        self.steps += 1

@@ -1,0 +1,90 @@
+"""Output writers.  Every file is written under a temporary name and renamed, so a
+reader (or a crash) never sees half a file.
+
+* particle snapshots: VTK XML unstructured grids (.vtu, one vertex per particle,
+  written with meshio) plus a ParaView collection ``particles.pvd`` indexing them
+  by simulated time;
+* ``timeseries.csv`` and ``summary.json``.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import os
+import tempfile
+from pathlib import Path
+
+import meshio
+import numpy as np
+
+
+def atomic_write_bytes(path: Path, data: bytes):
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as f:
+            f.write(data)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def atomic_write_text(path: Path, text: str):
+    atomic_write_bytes(path, text.encode())
+
+
+def write_json(path: Path, obj):
+    atomic_write_text(path, json.dumps(obj, indent=2, default=_jsonable) + "\n")
+
+
+def _jsonable(x):
+    if isinstance(x, np.generic):
+        return x.item()
+    if isinstance(x, np.ndarray):
+        return x.tolist()
+    raise TypeError(f"not JSON serialisable: {type(x)}")
+
+
+def write_csv(path: Path, header: list[str], rows: list[list]):
+    buf = io.StringIO()
+    w = csv.writer(buf)
+    w.writerow(header)
+    w.writerows(rows)
+    atomic_write_text(path, buf.getvalue())
+
+
+def write_points_vtu(path: Path, points: np.ndarray, data: dict[str, np.ndarray]):
+    """Points as VTK vertices with point data (vectors as (n, 3) arrays)."""
+    path = Path(path)
+    cells = [("vertex", np.arange(len(points), dtype=np.int64).reshape(-1, 1))]
+    mesh = meshio.Mesh(points, cells, point_data={k: np.ascontiguousarray(v) for k, v in data.items()})
+    tmp = path.with_name(f".{path.stem}.tmp{path.suffix}")
+    mesh.write(tmp, file_format="vtu", binary=True)
+    os.replace(tmp, path)
+
+
+class SnapshotSeries:
+    """Numbered .vtu snapshots in ``dir/particles`` and their ``particles.pvd`` index."""
+
+    def __init__(self, out_dir: Path):
+        self.dir = Path(out_dir) / "particles"
+        self.dir.mkdir(parents=True, exist_ok=True)
+        self.index = Path(out_dir) / "particles.pvd"
+        self.entries: list[tuple[float, str]] = []
+
+    def write(self, t: float, points, data):
+        name = f"particles_{len(self.entries):05d}.vtu"
+        write_points_vtu(self.dir / name, points, data)
+        self.entries.append((t, f"particles/{name}"))
+        rows = "\n".join(f'    <DataSet timestep="{t:.6f}" part="0" file="{f}"/>' for t, f in self.entries)
+        atomic_write_text(
+            self.index,
+            '<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1">\n  <Collection>\n'
+            f"{rows}\n  </Collection>\n</VTKFile>\n",
+        )

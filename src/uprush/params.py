@@ -1,0 +1,18 @@
+"""Slots of the float64 parameter vector passed to every compiled loop.
+
+One flat array keeps the compiled signatures short and identical for every
+model; the names below are the only place the slots are defined.
+"""
+
+import numpy as np
+
+H, ALPHA, MASS, WALL_MASS, C0, RHO0, NU, ALPHA_AV, DELTA, MK_K, GZ, CS_DX2, CI_DX2 = range(13)
+SIZE = 13
+
+
+def pack(**values) -> np.ndarray:
+    """Build the parameter vector from keyword values named as the slots (lower case)."""
+    prm = np.zeros(SIZE)
+    for name, value in values.items():
+        prm[globals()[name.upper()]] = value
+    return prm

@@ -1,0 +1,241 @@
+"""The simulation: workflow around a ``Model`` (stop conditions, sampling, output, callbacks).
+
+    model = Model(case)
+    sim = Simulation(model, out_dir="runs/demo", callbacks=[my_callback])
+    summary = sim.run()
+
+Each step advances the model; the run-up gauge reads every step; diagnostics,
+breaking detection and callbacks run every ``output.sample_interval``; particle
+snapshots every ``output.snapshot_interval``.  A run that goes unstable (non-finite
+values, density out of band, a collapsing time step, a particle leaving the
+domain) stops with ``InstabilityError`` saying when, where and what.
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+from . import diagnostics, output
+from .breaking import BreakingDetector
+from .figures import paddle_figure
+from .runup import RunupGauge
+
+DENSITY_BAND = (0.8, 1.25)  # rho / rho0 outside this band is unphysical for a weakly compressible run
+DT_COLLAPSE = 1e-3  # dt below this fraction of the first step means the run is blowing up
+
+
+class InstabilityError(RuntimeError):
+    """The run became unstable; ``diagnosis`` says when, where and which quantity."""
+
+    def __init__(self, diagnosis: dict):
+        self.diagnosis = diagnosis
+        super().__init__(
+            f"unstable at t = {diagnosis['t']:.6g} s (step {diagnosis['step']}): {diagnosis['quantity']} — "
+            f"{diagnosis['detail']}"
+        )
+
+
+class Simulation:
+    """Runs a model to its end time, sampling diagnostics and writing output into ``out_dir``."""
+
+    def __init__(self, model, out_dir: str | Path | None = None, callbacks: list[Callable] = (), progress=False):
+        self.model = model
+        self.case = model.case
+        self.out_dir = Path(out_dir) if out_dir is not None else None
+        self.callbacks = list(callbacks)
+        self.progress = progress
+        nmin = self.case.output.runup_min_neighbours
+        self.runup = RunupGauge(self.case.tank.depth, nmin)
+        tank = model.tank
+        self.breaking = BreakingDetector(
+            self.case.particles.spacing, tank.x_piston + self.case.tank.depth + 0.5 * model.wave.stroke,
+            tank.x_end, tank.width if model.dim == 3 else 0.0, 2.0 * tank.height,
+        )
+        self.rows: list[list] = []
+        self.u_max = (0.0, float("nan"))  # (value, time)
+        self.omega_max = (0.0, float("nan"))
+        self.dt0 = None
+        self.wall_s = 0.0
+        gauges = self.case.output.gauges
+        self.header = [
+            "t", "shoreline_x", "shoreline_z", "runup", "paddle_x", "paddle_u", "kinetic", "potential",
+            "mass", "volume", "dt", "u_max", "omega_max",
+        ] + [f"eta_at_{x:g}" for x in gauges]
+        self._ep0 = None
+        self.snapshots = output.SnapshotSeries(self.out_dir) if self.out_dir else None
+
+    # -- sampling ---------------------------------------------------------
+    def sample(self, dt):
+        m = self.model
+        nmin = self.case.output.runup_min_neighbours
+        ek, ep = diagnostics.energies(m)
+        if self._ep0 is None:
+            self._ep0 = ep
+        u, w = diagnostics.extremes(m, nmin)
+        if u > self.u_max[0]:
+            self.u_max = (u, m.t)
+        if w > self.omega_max[0]:
+            self.omega_max = (w, m.t)
+        xs, zs = self.runup.last
+        xp, up = m.paddle(m.t)
+        eta = diagnostics.surface_elevation(m, self.case.output.gauges, nmin)
+        volume = float((m.mass / m.rho).sum())
+        self.rows.append(
+            [m.t, xs, zs, zs - self.case.tank.depth, xp, up, ek, ep - self._ep0, m.mass * m.n_fluid, volume,
+             dt, u, w] + eta
+        )
+        if m.t >= m.wave.t_start:
+            self.breaking.update(m.t, m.pos, m.nnb)
+        self._check_density()
+        for cb in self.callbacks:
+            cb(self)
+
+    def _check_density(self):
+        m = self.model
+        ratio = m.rho / self.case.physics.rho0
+        bad = np.flatnonzero((ratio < DENSITY_BAND[0]) | (ratio > DENSITY_BAND[1]))
+        if bad.size:
+            i = bad[np.argmax(np.abs(ratio[bad] - 1.0))]
+            self._fail("density", f"{bad.size} particle(s) with rho/rho0 outside {DENSITY_BAND}; worst id "
+                       f"{m.ids[i]} rho/rho0 = {ratio[i]:.4g} at {m.pos[i].round(4).tolist()}")
+
+    def _fail(self, quantity, detail):
+        m = self.model
+        raise InstabilityError({"t": m.t, "step": m.steps, "quantity": quantity, "detail": detail})
+
+    def _checked_dt(self):
+        m = self.model
+        dt = m.stable_dt()
+        if not np.isfinite(dt):
+            bad = np.flatnonzero(~np.isfinite(m.acc).all(axis=1) | ~np.isfinite(m.vel).all(axis=1))
+            i = bad[0] if bad.size else 0
+            self._fail("non-finite velocity or acceleration",
+                       f"{bad.size} particle(s), first id {m.ids[i]} at {m.pos[i].tolist()}")
+        if self.dt0 is None:
+            self.dt0 = dt
+        elif dt < DT_COLLAPSE * self.dt0:
+            i = int(np.argmax((m.acc**2).sum(axis=1)))
+            self._fail("time step", f"dt = {dt:.3g} s fell below {DT_COLLAPSE:g} x the first step; largest "
+                       f"acceleration {np.linalg.norm(m.acc[i]):.3g} m/s^2 on id {m.ids[i]} at {m.pos[i].round(4).tolist()}")
+        return dt
+
+    def snapshot(self):
+        m = self.model
+        grad = m.compute_gradient()
+        from .velocity_gradient import vorticity_magnitude
+
+        self.snapshots.write(m.t, m.pos, {
+            "velocity": m.vel, "speed": np.sqrt((m.vel**2).sum(axis=1)), "density": m.rho,
+            "pressure": m.pressure(), "vorticity": vorticity_magnitude(grad), "neighbours": m.nnb.astype(np.int32),
+            "id": m.ids.astype(np.int64),
+        })
+
+    # -- the loop ---------------------------------------------------------
+    def run(self, end_time: float | None = None) -> dict:
+        m = self.model
+        end = end_time if end_time is not None else m.resolved.end_time
+        max_steps = self.case.time.max_steps
+        out = self.case.output
+        if self.out_dir:
+            self.out_dir.mkdir(parents=True, exist_ok=True)
+            output.write_points_vtu(self.out_dir / "walls.vtu", m.wpos, {"velocity": m.wvel})
+        next_sample = m.t
+        next_snap = m.t
+        start = time.perf_counter()
+        bar = _Progress(end, m.t) if self.progress else None
+        steps0 = m.steps
+        try:
+            dt = 0.0
+            while m.t < end - 1e-12 and (max_steps is None or m.steps - steps0 < max_steps):
+                if m.t >= next_sample - 1e-12:
+                    self.sample(dt)
+                    next_sample += out.sample_interval
+                if self.snapshots and m.t >= next_snap - 1e-12:
+                    self.snapshot()
+                    next_snap += out.snapshot_interval
+                dt = self._checked_dt()
+                try:
+                    m.step(dt)
+                except ValueError as err:  # a particle left the cell grid
+                    self._fail("position", str(err))
+                self.runup.update(m.t, m.pos, m.nnb)
+                if bar:
+                    bar.update(m.t, m.steps - steps0, time.perf_counter() - start)
+            self.sample(dt)
+            if self.snapshots:
+                self.snapshot()
+        finally:
+            if bar:
+                bar.close()
+            self.wall_s += time.perf_counter() - start
+            self.steps_run = m.steps - steps0
+        summary = self.summary()
+        if self.out_dir:
+            self.write_outputs(summary)
+        return summary
+
+    def summary(self) -> dict:
+        m = self.model
+        D = self.case.tank.depth
+        R = self.runup.R
+        return {
+            "status": "completed",
+            "R_over_D": R / D,
+            "runup_m": R,
+            "t_runup_s": self.runup.t_R,
+            "x_runup_m": self.runup.x_R,
+            "u_max": self.u_max[0],
+            "t_u_max_s": self.u_max[1],
+            "omega_max": self.omega_max[0],
+            "t_omega_max_s": self.omega_max[1],
+            "breaking": self.breaking.regime(self.runup.t_R),
+            "t_break_s": self.breaking.t_break,
+            "break_xz_m": self.breaking.where,
+            "n_fluid": m.n_fluid,
+            "n_wall": m.n_wall,
+            "steps": m.steps,
+            "sim_time_s": m.t,
+            "wall_s": self.wall_s,
+            "particle_steps_per_s": (m.n_fluid + m.n_wall) * self.steps_run / self.wall_s if self.wall_s else 0.0,
+            "wall_s_per_sim_s": self.wall_s / max(m.t, 1e-300),
+            "runup_law_R_over_D": m.resolved.runup_law_R_over_D,
+            "resolved": m.resolved.as_dict(),
+            "tank": {"l1": m.tank.l1, "l2": m.tank.l2, "height": m.tank.height, "x_toe": m.tank.x_toe,
+                     "x_shore": m.tank.x_shore, "x_piston": m.tank.x_piston},
+            "case": self.case.model_dump(mode="json"),
+        }
+
+    def write_outputs(self, summary):
+        d = self.out_dir
+        output.write_csv(d / "timeseries.csv", self.header, self.rows)
+        output.write_json(d / "summary.json", summary)
+        ts = np.array([[r[0], r[4], r[5]] for r in self.rows]) if self.rows else np.zeros((0, 3))
+        paddle_figure(d / "paddle.png", self.model.wave, ts[:, 0], ts[:, 1] - self.model.tank.x_piston, ts[:, 2],
+                      title=f"{self.case.name} ({self.case.dim}-D): paddle motion")
+
+
+class _Progress:
+    """rich progress bar: simulated time, steps/s and ETA."""
+
+    def __init__(self, end, t0):
+        from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+
+        self.p = Progress(
+            TextColumn("[bold]t = {task.fields[t]:.3f} / {task.total:.3f} s"), BarColumn(),
+            TextColumn("{task.fields[rate]:.0f} steps/s"), TimeRemainingColumn(),
+        )
+        self.p.start()
+        self.task = self.p.add_task("run", total=end, completed=t0, t=t0, rate=0.0)
+        self.last = 0.0
+
+    def update(self, t, steps, elapsed):
+        if elapsed - self.last > 0.25:
+            self.last = elapsed
+            self.p.update(self.task, completed=t, t=t, rate=steps / max(elapsed, 1e-9))
+
+    def close(self):
+        self.p.stop()

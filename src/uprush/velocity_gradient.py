@@ -1,0 +1,69 @@
+"""SPH velocity gradient and vorticity (Monaghan 1992; Eq. 10 of Shadloo et al.).
+
+    (grad u)_i[a, b] = sum_j (m_j / rho_j) (u_j - u_i)_a (grad_i W_ij)_b,
+
+over fluid neighbours.  Its antisymmetric part gives the vorticity
+omega = curl u; its symmetric part feeds the SPS closure.
+"""
+
+import numba as nb
+import numpy as np
+
+from . import params as P
+from .kernels import wendland_f
+from .neighbours import row_range
+
+
+@nb.njit(cache=True, parallel=True, fastmath=True)
+def velocity_gradient(pos, vel, rho, cells, cstart, nx, ny, nz, prm, grad):
+    """Fill ``grad[i, a, b] = d u_a / d x_b`` for every (sorted) fluid particle."""
+    h = prm[P.H]
+    alpha = prm[P.ALPHA]
+    m = prm[P.MASS]
+    r2max = 4.0 * h * h
+    for i in nb.prange(pos.shape[0]):
+        c = cells[i]
+        ix = c % nx
+        iy = (c // nx) % ny
+        iz = c // (nx * ny)
+        gxx = gxy = gxz = gyx = gyy = gyz = gzx = gzy = gzz = 0.0
+        for jz in range(max(iz - 1, 0), min(iz + 2, nz)):
+            for jy in range(max(iy - 1, 0), min(iy + 2, ny)):
+                first, last = row_range(cstart, ix, jy, jz, nx, ny)
+                for j in range(first, last):
+                    dx = pos[i, 0] - pos[j, 0]
+                    dy = pos[i, 1] - pos[j, 1]
+                    dz = pos[i, 2] - pos[j, 2]
+                    r2 = dx * dx + dy * dy + dz * dz
+                    if r2 >= r2max or j == i:
+                        continue
+                    s = m / rho[j] * wendland_f(r2**0.5, h, alpha)
+                    dux = s * (vel[j, 0] - vel[i, 0])
+                    duy = s * (vel[j, 1] - vel[i, 1])
+                    duz = s * (vel[j, 2] - vel[i, 2])
+                    gxx += dux * dx
+                    gxy += dux * dy
+                    gxz += dux * dz
+                    gyx += duy * dx
+                    gyy += duy * dy
+                    gyz += duy * dz
+                    gzx += duz * dx
+                    gzy += duz * dy
+                    gzz += duz * dz
+        grad[i, 0, 0] = gxx
+        grad[i, 0, 1] = gxy
+        grad[i, 0, 2] = gxz
+        grad[i, 1, 0] = gyx
+        grad[i, 1, 1] = gyy
+        grad[i, 1, 2] = gyz
+        grad[i, 2, 0] = gzx
+        grad[i, 2, 1] = gzy
+        grad[i, 2, 2] = gzz
+
+
+def vorticity_magnitude(grad):
+    """|curl u| from the velocity gradient; in 2-D (x-z plane) this is |du/dz - dw/dx|."""
+    wx = grad[:, 2, 1] - grad[:, 1, 2]
+    wy = grad[:, 0, 2] - grad[:, 2, 0]
+    wz = grad[:, 1, 0] - grad[:, 0, 1]
+    return np.sqrt(wx * wx + wy * wy + wz * wz)

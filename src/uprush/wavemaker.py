@@ -1,0 +1,90 @@
+"""Piston wavemaker on Goring's (1978) solitary-wave trajectory (Shadloo et al. Eqs. 16-17).
+
+The target wave is eta = H sech^2[k (C t - x)], k = sqrt(3H / (4 D^3)), C = sqrt(g (D + H)).
+Eq. 17 gives the paddle displacement X(tau) implicitly,
+
+    X = (H / (k D)) tanh(theta),   theta = k (C tau - X),
+
+i.e. theta + (H/D) tanh(theta) = k C tau, solved here by Newton's method (the
+left side is monotone, so it converges from theta = k C tau).  The full stroke
+is S = 2H/(kD).  Following Goring, the motion lasts T = 2 (3.8 + H/D) / (k C),
+so theta runs from -3.8 to 3.8: the paddle starts and stops with a speed of
+sech^2(3.8) ~ 0.2 % of its peak, covers tanh(3.8) = 99.9 % of S, and is held at
+rest outside [t_start, t_start + T].  Its velocity is dX/dtau = C (H/D) sech^2 /
+(1 + (H/D) sech^2), Goring's u = C eta / (D + eta).
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+THETA_END = 3.8
+
+
+@dataclass(frozen=True)
+class Goring:
+    """Piston trajectory for a solitary wave of height ``H`` in depth ``D``, starting at ``t_start``."""
+
+    H: float
+    D: float
+    g: float = 9.81
+    t_start: float = 0.0
+
+    @property
+    def k(self) -> float:
+        return np.sqrt(3.0 * self.H / (4.0 * self.D**3))
+
+    @property
+    def celerity(self) -> float:
+        return np.sqrt(self.g * (self.D + self.H))
+
+    @property
+    def stroke(self) -> float:
+        """Full stroke S = 2H/(kD) of the infinite trajectory."""
+        return 2.0 * self.H / (self.k * self.D)
+
+    @property
+    def duration(self) -> float:
+        """Goring's duration T = 2 (3.8 + H/D) / (k C)."""
+        return 2.0 * (THETA_END + self.H / self.D) / (self.k * self.celerity)
+
+    @property
+    def t_mid(self) -> float:
+        """Time of peak paddle speed, when the crest leaves the paddle."""
+        return self.t_start + 0.5 * self.duration
+
+    def theta(self, tau):
+        """Solve theta + (H/D) tanh(theta) = k C tau (Newton, to machine precision)."""
+        eps = self.H / self.D
+        rhs = self.k * self.celerity * np.asarray(tau, dtype=float)
+        th = rhs.copy()
+        for _ in range(60):
+            t = np.tanh(th)
+            step = (th + eps * t - rhs) / (1.0 + eps * (1.0 - t * t))
+            th = th - step
+            if np.all(np.abs(step) < 1e-15 * (1.0 + np.abs(th))):
+                break
+        return th
+
+    def centred(self, tau):
+        """X(tau) of Eq. 17 (zero at tau = 0)."""
+        return 0.5 * self.stroke * np.tanh(self.theta(tau))
+
+    def displacement(self, t):
+        """Paddle displacement from its rest position at time t (0 before the start)."""
+        tau = np.clip(np.asarray(t, dtype=float) - self.t_mid, -0.5 * self.duration, 0.5 * self.duration)
+        return self.centred(tau) - self.centred(-0.5 * self.duration)
+
+    def velocity(self, t):
+        """Paddle velocity at time t (0 outside the motion)."""
+        t = np.asarray(t, dtype=float)
+        tau = t - self.t_mid
+        s = 1.0 / np.cosh(self.theta(tau)) ** 2
+        eps = self.H / self.D
+        u = self.celerity * eps * s / (1.0 + eps * s)
+        return np.where(np.abs(tau) <= 0.5 * self.duration, u, 0.0)
+
+    @property
+    def travel(self) -> float:
+        """Distance the paddle actually covers, S tanh(3.8)."""
+        return float(self.displacement(self.t_start + self.duration))

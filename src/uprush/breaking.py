@@ -15,9 +15,16 @@ run-up t_R:
 * ``runup``     t_b <= t_R: the wave breaks while running up,
 * ``washback``  t_b > t_R: it breaks in the backwash.
 
-The same two regimes separate Synolakis' (1986) run-up breaking limit
-H/D = 0.479 cot(beta)^(-10/9) (Eq. 20 of Shadloo et al.) from Pedersen & Gjevik's
-(1983) washback limit H/D = 0.8183 cot(beta)^(-10/9) (Eq. 19): see the README.
+Theory gives two limits of the same form (Eqs. 19-20 of Shadloo et al.):
+
+* H/D > 0.479 cot(beta)^(-10/9): the wave breaks in the backwash;
+* H/D > 0.8183 cot(beta)^(-10/9): it breaks already during run-up
+  (Synolakis 1987).
+
+Shadloo et al. attribute the two constants the other way round; but the
+lower threshold must be the washback one, since the laboratory data of the
+1:19.85 beach break in backwash from H/D = 0.044 and during run-up from 0.055
+(both above both limits, 0.017 and 0.030, in the same order).
 """
 
 import numba as nb
@@ -26,14 +33,14 @@ import numpy as np
 MIN_BODY_NEIGHBOURS = 4
 
 
-def pedersen_gjevik_limit(beta_deg):
-    """Eq. 19: H/D above which a wave breaks in the backwash."""
-    return 0.8183 * (1.0 / np.tan(np.radians(beta_deg))) ** (-10.0 / 9.0)
-
-
-def synolakis_limit(beta_deg):
-    """Eq. 20: H/D above which a wave first breaks during run-up."""
+def washback_limit(beta_deg):
+    """H/D = 0.479 cot(beta)^(-10/9): above it a wave breaks in the backwash."""
     return 0.479 * (1.0 / np.tan(np.radians(beta_deg))) ** (-10.0 / 9.0)
+
+
+def runup_breaking_limit(beta_deg):
+    """H/D = 0.8183 cot(beta)^(-10/9) (Synolakis 1987): above it a wave breaks during run-up."""
+    return 0.8183 * (1.0 / np.tan(np.radians(beta_deg))) ** (-10.0 / 9.0)
 
 
 @nb.njit(cache=True)

@@ -18,7 +18,8 @@ from typing import Literal, Optional
 import tomli_w
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
-from .tank import auto_height, auto_l1, runup_law
+from .boundary import hydrostatic_k
+from .tank import auto_height, auto_l1, expected_runup, runup_law, smallest_runup
 from .wavemaker import Goring
 
 
@@ -37,6 +38,7 @@ class TankSpec(_Section):
 class WaveSpec(_Section):
     height_ratio: float = Field(0.1, gt=0.0, le=0.78, description="solitary-wave height H/D")
     settle_time: float = Field(3.0, ge=0.0, le=60.0, description="wait before the paddle starts (s)")
+    settle_damping: float = Field(0.1, ge=0.0, le=10.0, description="velocity damping time while settling (s); 0 = off")
 
 
 class ParticleSpec(_Section):
@@ -56,8 +58,8 @@ class PhysicsSpec(_Section):
     g: float = Field(9.81, gt=0.0, description="gravity (m/s^2)")
     c0: Optional[float] = Field(None, gt=0.0, description="sound speed (m/s); default c0_factor x u_ref")
     c0_factor: float = Field(10.0, ge=3.0, le=100.0, description="c0 / largest expected speed")
-    wall_spacing_ratio: float = Field(1.0, ge=1.0, le=4.0, description="dx / wall-particle spacing")
-    wall_k_factor: float = Field(1.0, gt=0.0, le=100.0, description="Monaghan-Kajtar K / u_ref^2")
+    wall_spacing_ratio: float = Field(2.0, ge=1.0, le=4.0, description="dx / wall-particle spacing")
+    wall_k_factor: float = Field(1.0, gt=0.0, le=100.0, description="Monaghan-Kajtar K / its hydrostatic value")
 
 
 class TimeSpec(_Section):
@@ -216,16 +218,18 @@ def resolve(case: Case) -> Resolved:
     g = case.physics.g
     beta = case.tank.beach_angle_deg
     R_law = runup_law(case.wave.height_ratio, beta)
+    R_exp = expected_runup(case.wave.height_ratio, beta)
     # largest expected speed: the wave celerity, or the ballistic speed to climb the run-up
-    u_ref = max(math.sqrt(g * (D + H)), math.sqrt(2.0 * g * R_law * D))
+    u_ref = max(math.sqrt(g * (D + H)), math.sqrt(2.0 * g * R_exp * D))
     c0 = case.physics.c0 or case.physics.c0_factor * u_ref
     l1 = case.tank.l1 if case.tank.l1 is not None else auto_l1(H, D, g)
     l1 = math.ceil(l1 / dx - 1e-9) * dx
     height = case.tank.height if case.tank.height is not None else auto_height(H, D, beta, dx)
     wave = Goring(H, D, g, t_start=case.wave.settle_time)
     problems = []
-    if height < D + R_law * D:
-        problems.append(f"tank.height = {height:g} m is below still water + law run-up {D + R_law * D:.3g} m")
+    R_min = smallest_runup(case.wave.height_ratio, beta)
+    if height < D + R_min * D:
+        problems.append(f"tank.height = {height:g} m is below still water + expected run-up {D + R_min * D:.3g} m")
     if l1 < wave.travel + 4 * dx:
         problems.append(f"tank.l1 = {l1:g} m is shorter than the paddle travel + 4 dx = {wave.travel + 4 * dx:.3g} m")
     if problems:
@@ -235,10 +239,13 @@ def resolve(case: Case) -> Resolved:
     else:
         # crest leaves the paddle at t_mid, crosses l1 and the wet beach at C, climbs and falls back
         tb = math.tan(math.radians(beta))
-        climb = math.sqrt(2.0 * R_law * D / g) / math.sin(math.radians(beta))
+        climb = math.sqrt(2.0 * R_exp * D / g) / math.sin(math.radians(beta))
         end = wave.t_mid + (l1 + D / tb) / wave.celerity + 2.0 * climb + 0.5
     return Resolved(
         H=H, h=case.particles.h_factor * dx, c0=c0, u_ref=u_ref,
-        mk_k=case.physics.wall_k_factor * u_ref * u_ref, l1=l1, height=height,
+        mk_k=case.physics.wall_k_factor * hydrostatic_k(
+            case.dim, dx, case.particles.h_factor * dx, case.physics.wall_spacing_ratio, D, g
+        ),
+        l1=l1, height=height,
         runup_law_R_over_D=R_law, paddle_start=wave.t_start, paddle_duration=wave.duration, end_time=end,
     )

@@ -9,6 +9,10 @@ Two force evaluations per step.  Time step (Monaghan 1992; Morris et al. 1997):
 
     dt = min(CFL h / (c0 + |v|_max), CFL sqrt(h / |a|_max), 0.125 h^2 / (nu + nu_t,max)).
 
+While the water settles before the paddle starts, velocities are damped,
+v <- v exp(-dt / tau) after each step (dynamic relaxation, ``wave.settle_damping``):
+the fluid relaxes to the gaps the wall forces impose without sloshing.
+
 The model knows no workflow: ``Simulation`` decides when to sample and write.
 """
 
@@ -40,7 +44,7 @@ class Model:
         self.dim = case.dim
         dx = case.particles.spacing
         self.tank = build_tank(
-            dim=case.dim, dx=dx, D=case.tank.depth, H=r.H, beta_deg=case.tank.beach_angle_deg,
+            dim=case.dim, dx=dx, D=case.tank.depth, H=r.H, h=r.h, beta_deg=case.tank.beach_angle_deg,
             width=case.tank.width, l1=r.l1, height=r.height, wall_ratio=ph.wall_spacing_ratio,
             rho0=ph.rho0, c0=r.c0, g=ph.g,
         )
@@ -173,5 +177,8 @@ class Model:
         self.pos = self.pos + dt * (self.vel + 0.5 * dt * self.acc)
         self.vel = self.vel + dt * self.acc
         self.rho = self.rho + dt * self.drho
+        tau = self.case.wave.settle_damping
+        if tau > 0 and self.t < self.wave.t_start:
+            self.vel *= np.exp(-dt / tau)
         self.t = t + dt
         self.steps += 1

@@ -3,7 +3,8 @@
 Coordinates: x along the tank from the back wall (x = 0), z up from the floor,
 y across (3-D only, 0 <= y <= W).  From left to right:
 
-* back wall at x = 0 and the piston at rest at x = x_p = dx;
+* back wall at x = 0 and the piston at rest at x = x_p, the first whole spacing
+  beyond 2h, so that no fluid particle feels both walls;
 * the constant-depth section of length l1 from the piston to the beach toe x_t;
 * the plane beach of slope beta rising from the toe to the tank height z_top,
   projected length l2 = z_top / tan(beta); the still-water shoreline is at
@@ -15,13 +16,15 @@ Rules for the sizes not given by the case:
   the solitary wave's rear tail, half the effective wave length
   L = 2 arccosh(sqrt(20)) / k behind the crest (where eta = H/20), has left the
   paddle by the time the crest reaches the toe, so the whole wave has formed.
-* z_top = D + 1.5 R + 4 dx, with R from the run-up law (Eq. 18), so the run-up
-  cannot overtop the beach.
+* z_top = D + 1.5 R + 4 dx, with R from the run-up law (Eq. 18) for non-breaking
+  waves (``expected_runup``), so the run-up cannot overtop the beach.
 
 Fluid particles sit on a square lattice of spacing dx, half a spacing from every
 wall, with hydrostatic density; wall particles (Monaghan & Kajtar 2009) are laid
 at spacing dx / beta_w along floor, beach, back wall, piston and, in 3-D, the two
-side walls.
+side walls.  Walls that meet at a corner are continued 2h past it (the piston
+below the floor, the floor and beach beyond the side walls, the side walls
+below the bed), so a fluid particle in a corner feels a full wall on each side.
 """
 
 from dataclasses import dataclass
@@ -37,6 +40,23 @@ def runup_law(H_over_D: float, beta_deg: float) -> float:
     return 2.831 * np.sqrt(1.0 / np.tan(np.radians(beta_deg))) * H_over_D**1.25
 
 
+def expected_runup(H_over_D: float, beta_deg: float) -> float:
+    """R/D to size the tank and the sound speed.
+
+    Non-breaking waves (H/D below the run-up breaking limit 0.8183 cot^(-10/9)):
+    the run-up law.  Waves breaking during run-up climb less: the smaller of the
+    law and Shadloo et al.'s SPS correlation R/D = 3.149 (H/D)^0.51 (Eq. 22).
+    """
+    law = runup_law(H_over_D, beta_deg)
+    limit = 0.8183 * np.tan(np.radians(beta_deg)) ** (10.0 / 9.0)
+    return law if H_over_D <= limit else min(law, 3.149 * H_over_D**0.51)
+
+
+def smallest_runup(H_over_D: float, beta_deg: float) -> float:
+    """Lower bound of the expected R/D: the law, or for breaking waves also the lab fit R/D = 1.109 (H/D)^0.583 (Eq. 21)."""
+    return min(expected_runup(H_over_D, beta_deg), 1.109 * H_over_D**0.583)
+
+
 def auto_l1(H: float, D: float, g: float = 9.81) -> float:
     """Constant-depth length S + L/2 (see module docstring)."""
     wave = Goring(H, D, g)
@@ -44,8 +64,8 @@ def auto_l1(H: float, D: float, g: float = 9.81) -> float:
 
 
 def auto_height(H: float, D: float, beta_deg: float, dx: float) -> float:
-    """Tank height D + 1.5 R_law + 4 dx."""
-    return D + 1.5 * runup_law(H / D, beta_deg) * D + 4.0 * dx
+    """Tank height D + 1.5 R + 4 dx, R from ``expected_runup``."""
+    return D + 1.5 * expected_runup(H / D, beta_deg) * D + 4.0 * dx
 
 
 @dataclass
@@ -91,9 +111,8 @@ class Tank:
 
     @property
     def bounds(self):
-        """Box (lo, hi) that holds every particle the tank can have."""
-        hi_y = self.width if self.dim == 3 else 0.0
-        return np.array([0.0, 0.0, 0.0]), np.array([self.x_end, hi_y, self.height])
+        """Box (lo, hi) that holds every wall particle (and so every fluid particle)."""
+        return self.wall_pos.min(axis=0), self.wall_pos.max(axis=0)
 
 
 def _segment(a, b, ds):
@@ -105,12 +124,14 @@ def _segment(a, b, ds):
     return a + s * (b - a)
 
 
-def _extrude(xz, dim, width, ds):
-    """Lift x-z points to 3-D: y = 0 in 2-D, rows 0..W at spacing <= ds in 3-D."""
+def _extrude(xz, dim, width, ds, overhang=0.0):
+    """Lift x-z points to 3-D: y = 0 in 2-D; in 3-D rows at spacing ds over 0..W, continued ``overhang`` beyond."""
     if dim == 2:
         return np.column_stack([xz[:, 0], np.zeros(len(xz)), xz[:, 1]])
     ny = max(1, int(np.ceil(width / ds - 1e-9)))
     ys = np.linspace(0.0, width, ny + 1)
+    extra = ds * np.arange(1, int(np.ceil(overhang / ds - 1e-9)) + 1)
+    ys = np.concatenate([-extra[::-1], ys, width + extra])
     out = np.empty((len(xz) * len(ys), 3))
     out[:, 0] = np.tile(xz[:, 0], len(ys))
     out[:, 1] = np.repeat(ys, len(xz))
@@ -119,7 +140,7 @@ def _extrude(xz, dim, width, ds):
 
 
 def build_tank(
-    *, dim, dx, D, H, beta_deg, width=0.4, l1=None, height=None, wall_ratio=1.0, rho0=1000.0, c0, g=9.81
+    *, dim, dx, D, H, beta_deg, h, width=0.4, l1=None, height=None, wall_ratio=1.0, rho0=1000.0, c0, g=9.81
 ) -> Tank:
     """Lay out walls and fluid for the case (see the module docstring for the rules)."""
     if l1 is None:
@@ -128,23 +149,28 @@ def build_tank(
     if height is None:
         height = auto_height(H, D, beta_deg, dx)
     tb = np.tan(np.radians(beta_deg))
-    xp = dx
+    reach = 2.0 * h  # kernel support: how far past a corner a wall must go
+    xp = dx * np.ceil(reach / dx + 1e-9)
     xt = xp + l1
     xe = xt + height / tb
     ds = dx / wall_ratio
+    below = ds * np.ceil(reach / ds - 1e-9)
 
     floor = _segment((0.0, 0.0), (xt, 0.0), ds)
     beach = _segment((xt, 0.0), (xe, height), ds)[1:]
     back = _segment((0.0, 0.0), (0.0, height), ds)[1:]
-    piston = _segment((xp, 0.0), (xp, height), ds)[1:]
-    fixed = [_extrude(np.vstack([floor, beach, back]), dim, width, ds)]
+    zp = ds * np.arange(-round(below / ds), int(np.ceil(height / ds - 1e-9)) + 1)
+    zp = zp[zp != 0.0]  # the floor has the particle at z = 0
+    piston = np.column_stack([np.full(len(zp), xp), zp])
+    fixed = [_extrude(np.vstack([floor, beach, back]), dim, width, ds, overhang=reach)]
     if dim == 3:
-        # side walls: a grid over the wetted x-z region, at y = 0 and y = W
+        # side walls: a grid over the tank's x-z section, down to 2h below the bed, at y = 0 and y = W
         nxs = int(np.ceil(xe / ds))
-        nzs = int(np.ceil(height / ds))
-        gx, gz = np.meshgrid(np.linspace(0, xe, nxs + 1), np.linspace(0, height, nzs + 1)[1:], indexing="ij")
+        zs = np.arange(-below, height + 0.5 * ds, ds)
+        gx, gz = np.meshgrid(np.linspace(0, xe, nxs + 1), zs, indexing="ij")
         gx, gz = gx.ravel(), gz.ravel()
-        keep = gz > np.maximum(0.0, (gx - xt) * tb) + 0.5 * ds
+        bed = np.maximum(0.0, (gx - xt) * tb)
+        keep = (gz > bed - reach) & (np.abs(gz - bed) > 0.5 * ds)
         for y in (0.0, width):
             fixed.append(np.column_stack([gx[keep], np.full(keep.sum(), y), gz[keep]]))
     piston3 = _extrude(piston, dim, width, ds)

@@ -1,0 +1,56 @@
+"""Case files: built-ins load, bad input names the field and the allowed range."""
+
+import pytest
+
+from uprush import case
+
+
+@pytest.mark.parametrize("name", case.builtin_names())
+def test_builtin_cases_resolve(name):
+    c = case.load(name)
+    r = case.resolve(c)
+    assert r.c0 > 5 * r.u_ref and r.l1 > 0 and r.height > c.tank.depth
+
+
+def test_demo_is_the_paper_case():
+    c = case.load("demo")
+    assert (c.dim, c.tank.beach_angle_deg, c.wave.height_ratio, c.tank.depth) == (2, 20.0, 0.1, 0.4)
+
+
+def test_unknown_key_lists_allowed_names():
+    with pytest.raises(case.CaseError) as err:
+        case.from_dict({"wave": {"heigth_ratio": 0.1}})
+    msg = str(err.value)
+    assert "wave.heigth_ratio" in msg and "height_ratio" in msg and "settle_time" in msg
+
+
+def test_out_of_range_names_field_and_range():
+    with pytest.raises(case.CaseError) as err:
+        case.from_dict({"wave": {"height_ratio": 1.5}})
+    assert "wave.height_ratio" in str(err.value) and "0.78" in str(err.value)
+
+
+def test_depth_must_be_resolved():
+    with pytest.raises(case.CaseError, match="tank.depth"):
+        case.from_dict({"tank": {"depth": 0.05}, "particles": {"spacing": 0.02}})
+
+
+def test_tank_too_low_for_runup():
+    c = case.from_dict({"tank": {"height": 0.45}})
+    with pytest.raises(case.CaseError, match="tank.height"):
+        case.resolve(c)
+
+
+def test_overrides_round_trip():
+    c = case.apply_overrides(case.load("demo"), ["wave.height_ratio=0.2", 'physics.viscosity="laminar"'])
+    assert c.wave.height_ratio == 0.2 and c.physics.viscosity == "laminar"
+    again = case.from_dict(__import__("tomllib").loads(c.to_toml()))
+    assert again == c
+
+
+def test_paper_nonbreaking_particle_count_matches_table1():
+    """The 3-D tank at dx = 0.02 holds about the paper's 75 435 particles (Table 1, medium)."""
+    from uprush.model import Model
+
+    m = Model(case.load("paper-nonbreaking"))
+    assert m.n_fluid == pytest.approx(75435, rel=0.15)

@@ -1,0 +1,38 @@
+"""The demo case as a user runs it: `uprush run demo` through the CLI, then check its summary."""
+
+import json
+
+import pytest
+from typer.testing import CliRunner
+
+from uprush.cli import app
+
+PAPER_R_OVER_D = 0.3221  # Table 2: H/D = 0.1, beta = 20 deg, D = 0.4 m
+
+
+@pytest.fixture(scope="module")
+def demo(tmp_path_factory):
+    out = tmp_path_factory.mktemp("demo")
+    result = CliRunner().invoke(app, ["run", "demo", "--out", str(out), "--no-progress"])
+    assert result.exit_code == 0, result.output
+    return out, json.loads((out / "summary.json").read_text())
+
+
+def test_runup_matches_paper(demo):
+    _, s = demo
+    assert s["R_over_D"] == pytest.approx(PAPER_R_OVER_D, rel=0.15)
+
+
+def test_not_breaking(demo):
+    _, s = demo
+    assert s["breaking"] == "none"
+
+
+def test_outputs_written(demo):
+    out, s = demo
+    for key in ["R_over_D", "runup_m", "t_runup_s", "u_max", "omega_max", "breaking", "t_break_s", "n_fluid",
+                "n_wall", "steps", "sim_time_s", "wall_s", "particle_steps_per_s", "case"]:
+        assert key in s
+    assert (out / "timeseries.csv").read_text().startswith("t,shoreline_x,shoreline_z")
+    assert (out / "paddle.png").stat().st_size > 1000
+    assert (out / "particles.pvd").exists() and len(list((out / "particles").glob("*.vtu"))) >= 2

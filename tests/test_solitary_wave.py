@@ -1,0 +1,49 @@
+"""A 2-D solitary wave from the Goring paddle on a flat bottom: celerity and amplitude."""
+
+import numpy as np
+import pytest
+
+from uprush import case
+from uprush.model import Model
+from uprush.simulation import Simulation
+
+D = 0.2
+H_OVER_D = 0.2
+
+
+@pytest.fixture(scope="module")
+def wave_run():
+    gauges = [4 * D, 5 * D, 8 * D]
+    c = case.from_dict({
+        "name": "flat", "dim": 2,
+        "tank": {"depth": D, "beach_angle_deg": 20.0, "l1": 14 * D},
+        "wave": {"height_ratio": H_OVER_D, "settle_time": 0.3},
+        "particles": {"spacing": D / 20},
+        "physics": {"density_diffusion": True},
+        "output": {"gauges": gauges, "sample_interval": 0.005, "runup_min_neighbours": 3},
+    })
+    model = Model(c)
+    x0 = model.tank.x_piston
+    c = case.apply_overrides(c, [f"output.gauges=[{', '.join(str(x0 + g) for g in gauges)}]"])
+    model = Model(c)
+    crest_at_8D = model.wave.t_mid + (8 * D + 0.5 * model.wave.stroke) / model.wave.celerity
+    sim = Simulation(model)
+    sim.run(end_time=crest_at_8D + 0.4)
+    rows = np.array(sim.rows, dtype=float)
+    return model, rows
+
+
+def test_celerity(wave_run):
+    """Crest travels between x = 4D and 8D at sqrt(g (D + H)) within 5 %."""
+    model, rows = wave_run
+    t = rows[:, 0]
+    t4 = t[np.nanargmax(rows[:, -3])]
+    t8 = t[np.nanargmax(rows[:, -1])]
+    c = 4 * D / (t8 - t4)
+    assert c == pytest.approx(np.sqrt(9.81 * D * (1 + H_OVER_D)), rel=0.05)
+
+
+def test_amplitude(wave_run):
+    """Crest height at 5 D from the paddle within 10 % of H."""
+    _, rows = wave_run
+    assert np.nanmax(rows[:, -2]) == pytest.approx(H_OVER_D * D, rel=0.10)

@@ -1,0 +1,51 @@
+"""Settled tank: hydrostatic pressure, no particle leaves the tank, mass conserved."""
+
+import numpy as np
+import pytest
+
+from uprush import case
+from uprush.model import Model
+from uprush.simulation import Simulation
+
+
+@pytest.fixture(scope="module")
+def settled():
+    c = case.apply_overrides(case.load("still-water"), ["time.end_time=1.5"])
+    model = Model(c)
+    mass0 = model.mass * model.n_fluid
+    Simulation(model).run()
+    return model, mass0
+
+
+def test_hydrostatic_pressure(settled):
+    """p within 3 % of rho0 g (D - z) below the top two layers, in the constant-depth section."""
+    model, _ = settled
+    c = model.case
+    D, dx, g, rho0 = c.tank.depth, c.particles.spacing, c.physics.g, c.physics.rho0
+    sel = (model.pos[:, 0] > model.tank.x_piston + 4 * dx) & (model.pos[:, 0] < model.tank.x_toe - 4 * dx)
+    sel &= model.pos[:, 2] < D - 2.5 * dx
+    p = model.pressure()[sel]
+    p_hydro = rho0 * g * (D - model.pos[sel, 2])
+    err = np.abs(p - p_hydro) / p_hydro
+    assert err.max() < 0.03, f"worst relative error {err.max():.3f}"
+
+
+def test_water_at_rest(settled):
+    model, _ = settled
+    assert np.sqrt((model.vel**2).sum(axis=1)).max() < 0.05
+
+
+def test_no_particle_leaves_the_tank(settled):
+    model, _ = settled
+    t = model.tank
+    x, z = model.pos[:, 0], model.pos[:, 2]
+    assert (x > t.x_piston).all() and (x < t.x_end).all()
+    assert (z > t.bed(x)).all(), "a particle crossed the floor or the beach"
+
+
+def test_mass_and_volume_conserved(settled):
+    model, mass0 = settled
+    assert model.mass * model.n_fluid == pytest.approx(mass0, rel=1e-12)
+    volume = (model.mass / model.rho).sum()
+    volume0 = (model.mass / model.tank.fluid_rho).sum()
+    assert volume == pytest.approx(volume0, rel=5e-3)

@@ -1,0 +1,39 @@
+"""Goring paddle: the trajectory satisfies Eq. 17 and has Goring's stroke."""
+
+import numpy as np
+import pytest
+
+from uprush.wavemaker import Goring
+
+
+@pytest.mark.parametrize("H_over_D", [0.05, 0.1, 0.3, 0.65])
+def test_trajectory_satisfies_eq17(H_over_D):
+    D = 0.4
+    w = Goring(H_over_D * D, D, t_start=3.0)
+    tau = np.linspace(-0.5 * w.duration, 0.5 * w.duration, 2001)
+    X = w.centred(tau)
+    residual = X - (w.H / (w.k * D)) * np.tanh(w.k * (w.celerity * tau - X))
+    assert np.abs(residual).max() < 1e-8
+
+
+@pytest.mark.parametrize("H_over_D", [0.1, 0.5])
+def test_stroke_and_rest(H_over_D):
+    D = 0.4
+    w = Goring(H_over_D * D, D, t_start=1.0)
+    # Goring's stroke S = 2H/(kD), covered to tanh(3.8)
+    assert w.stroke == pytest.approx(2 * w.H / (w.k * D))
+    assert w.travel == pytest.approx(w.stroke * np.tanh(3.8), rel=1e-9)
+    assert w.displacement(0.0) == 0.0 and w.velocity(0.5) == 0.0
+    assert w.displacement(100.0) == pytest.approx(w.travel)
+    # starts and stops with 0.2 % of the peak speed
+    peak = w.velocity(w.t_mid)
+    assert peak == pytest.approx(w.celerity * (H_over_D) / (1 + H_over_D))
+    assert w.velocity(w.t_start + 1e-9) < 3e-3 * peak
+
+
+def test_velocity_is_derivative_of_displacement():
+    w = Goring(0.04, 0.4, t_start=0.5)
+    t = np.linspace(w.t_start + 0.01, w.t_start + w.duration - 0.01, 500)
+    eps = 1e-6
+    fd = (w.displacement(t + eps) - w.displacement(t - eps)) / (2 * eps)
+    np.testing.assert_allclose(w.velocity(t), fd, rtol=1e-6, atol=1e-9)

@@ -19,12 +19,15 @@ def test_kernel_integrates_to_one(dim):
 
 
 @pytest.mark.parametrize("dim", [2, 3])
-def test_kernel_lattice_sum_is_one(dim):
-    """On a lattice of spacing dx with h = 1.3 dx the SPH sum of W dx^d is one to 1e-3."""
+def test_kernel_lattice_sum_converges_to_one(dim):
+    """The SPH sum of W dx^d over a lattice tends to the integral: within 1e-3 at h = 2.5 dx.
+
+    (At the production h = 1.3 dx it is 1.0105 in 2-D and 1.0095 in 3-D: the known
+    discretisation error of the summation, not of the kernel.)"""
     dx = 0.02
-    h = 1.3 * dx
+    h = 2.5 * dx
     alpha = wendland_alpha(dim, h)
-    k = np.arange(-4, 5) * dx
+    k = np.arange(-6, 7) * dx
     grids = np.meshgrid(*([k] * dim), indexing="ij")
     r = np.sqrt(sum(g**2 for g in grids)).ravel()
     total = sum(wendland_w(ri, h, alpha) for ri in r) * dx**dim

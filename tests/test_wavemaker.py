@@ -20,9 +20,13 @@ def test_trajectory_satisfies_eq17(H_over_D):
 def test_stroke_and_rest(H_over_D):
     D = 0.4
     w = Goring(H_over_D * D, D, t_start=1.0)
-    # Goring's stroke S = 2H/(kD), covered to tanh(3.8)
+    # Goring's stroke S = 2H/(kD); over Goring's duration theta ends at 3.8 + O(H/D e^-7.6),
+    # so the paddle covers S tanh(theta_end) = 99.9 % of S
     assert w.stroke == pytest.approx(2 * w.H / (w.k * D))
-    assert w.travel == pytest.approx(w.stroke * np.tanh(3.8), rel=1e-9)
+    theta_end = w.theta(0.5 * w.duration)
+    assert theta_end == pytest.approx(3.8, abs=1e-3)
+    assert w.travel == pytest.approx(w.stroke * np.tanh(theta_end), rel=1e-12)
+    assert 1 - w.travel / w.stroke == pytest.approx(1 - np.tanh(3.8), rel=0.01)  # 99.9 % of S
     assert w.displacement(0.0) == 0.0 and w.velocity(0.5) == 0.0
     assert w.displacement(100.0) == pytest.approx(w.travel)
     # starts and stops with 0.2 % of the peak speed

@@ -2,7 +2,7 @@
 
 A wave breaks when its front overturns: a jet of water is thrown forward and
 there is air *under* water.  At every sample the fluid is rasterised on columns of
-width dx (per dx-wide strip across the tank in 3-D) and cells of height dx; a column
+width 2 dx (per 2 dx-wide strip across the tank in 3-D) and cells of height dx; a column
 has overturned if, going down from its top, it holds at least ``min_jet`` occupied
 cells (the jet), then an empty gap of at least ``min_gap`` cells, then fluid again
 above the bed.  Only particles with at least 4 fluid neighbours (part of the body,
@@ -46,15 +46,16 @@ def runup_breaking_limit(beta_deg):
 @nb.njit(cache=True)
 def overturned_column(pos, nnb, dx, x_min, x_max, y_max, z_max, min_jet, min_gap):
     """(x, z) of the first overturned column, or (nan, nan)."""
-    nx = int((x_max - x_min) / dx) + 1
-    ny = int(y_max / dx) + 1
+    cw = 2.0 * dx  # column width: wide enough that lattice disorder leaves no false gaps
+    nx = int((x_max - x_min) / cw) + 1
+    ny = int(y_max / cw) + 1
     nz = int(z_max / dx) + 1
     occ = np.zeros((nx, ny, nz), dtype=np.bool_)
     for i in range(pos.shape[0]):
         if nnb[i] < MIN_BODY_NEIGHBOURS:
             continue
-        ix = int((pos[i, 0] - x_min) / dx)
-        iy = int(pos[i, 1] / dx)
+        ix = int((pos[i, 0] - x_min) / cw)
+        iy = int(pos[i, 1] / cw)
         iz = int(pos[i, 2] / dx)
         if 0 <= ix < nx and 0 <= iy < ny and 0 <= iz < nz:
             occ[ix, iy, iz] = True
@@ -72,7 +73,7 @@ def overturned_column(pos, nnb, dx, x_min, x_max, y_max, z_max, min_jet, min_gap
                 iz -= 1
             gap = gap_top - iz
             if top >= 0 and iz >= 0 and jet >= min_jet and gap >= min_gap:
-                return x_min + (ix + 0.5) * dx, (top + 0.5) * dx
+                return x_min + (ix + 0.5) * cw, (top + 0.5) * dx
     return np.nan, np.nan
 
 

@@ -72,7 +72,9 @@ class OutputSpec(_Section):
     snapshot_interval: float = Field(0.5, gt=0.0, description="simulated time between particle snapshots (s)")
     sample_interval: float = Field(0.01, gt=0.0, description="simulated time between diagnostics samples (s)")
     gauges: list[float] = Field(default_factory=list, description="x of free-surface gauges (m)")
-    runup_min_neighbours: int = Field(10, ge=0, le=200, description="neighbours a run-up particle needs")
+    runup_min_neighbours: Optional[int] = Field(
+        None, ge=0, le=200, description="neighbours a run-up particle needs; default 10 in 3-D, 3 in 2-D"
+    )
 
 
 class Case(_Section):
@@ -96,6 +98,13 @@ class Case(_Section):
         if self.tank.height is not None and self.tank.height <= D + 2 * dx:
             raise ValueError(f"tank.height = {self.tank.height} must exceed tank.depth + 2 dx = {D + 2 * dx:g} m")
         return self
+
+    @property
+    def min_neighbours(self) -> int:
+        """Run-up gauge threshold: the paper's 10 of ~74 neighbours in 3-D; in 2-D the same
+        fraction (1/7) of a full neighbourhood of ~21 is 3."""
+        n = self.output.runup_min_neighbours
+        return n if n is not None else (10 if self.dim == 3 else 3)
 
     def to_toml(self) -> str:
         return tomli_w.dumps(self.model_dump(mode="json", exclude_none=True))

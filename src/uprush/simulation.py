@@ -48,7 +48,7 @@ class Simulation:
         self.out_dir = Path(out_dir) if out_dir is not None else None
         self.callbacks = list(callbacks)
         self.progress = progress
-        nmin = self.case.output.runup_min_neighbours
+        nmin = self.case.min_neighbours
         self.runup = RunupGauge(self.case.tank.depth, nmin)
         tank = model.tank
         self.breaking = BreakingDetector(
@@ -71,7 +71,7 @@ class Simulation:
     # -- sampling ---------------------------------------------------------
     def sample(self, dt):
         m = self.model
-        nmin = self.case.output.runup_min_neighbours
+        nmin = self.case.min_neighbours
         ek, ep = diagnostics.energies(m)
         if self._ep0 is None:
             self._ep0 = ep

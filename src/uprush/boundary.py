@@ -11,10 +11,10 @@ wall-particle density.  Wall particles carry the same mass as fluid particles
 in the force (m_k = m_a, so the mass factor is one).
 
 K (a velocity squared) is chosen so that the initial state is in equilibrium:
-the bottom fluid layer, half a spacing above a flat wall, must carry the weight
-of the water column, an acceleration g D / dx, so
+the bottom fluid layer, half a spacing above a flat wall, must be held against
+gravity and the one-sided pressure force of the water above it (about g D / dx),
 
-    K = (g D / dx) / sum_k [ (dx/2) W_b(r_k) / (beta^(d-1) r_k^2) ]
+    K = (g - a_p,z) / sum_k [ (dx/2) W_b(r_k) / (beta^(d-1) r_k^2) ]
 
 over the wall particles k under it (``hydrostatic_k``).  A stronger K pushes
 the fluid off the walls at start and sets the whole tank sloshing.
@@ -35,15 +35,43 @@ def monaghan_kajtar(dx, dy, dz, r2, r, prm):
     return s * dx, s * dy, s * dz
 
 
-def hydrostatic_k(dim: int, dx: float, h: float, beta_w: float, depth: float, g: float) -> float:
-    """K that holds a hydrostatic column of ``depth`` with its bottom layer at dx/2 from a flat wall."""
+def hydrostatic_k(dim: int, dx: float, h: float, beta_w: float, depth: float, g: float, rho0: float, b: float) -> float:
+    """K that holds the bottom layer of a hydrostatic lattice in equilibrium at dx/2 above a flat wall.
+
+    The bottom particle feels gravity and the pressure force of its (one-sided) lattice
+    neighbours, a_p = -sum_j m (p_i/rho_i^2 + p_j/rho_j^2) grad_i W_ij with Tait
+    densities of the hydrostatic column; the wall must supply g - a_p,z.
+    """
+    from . import eos
+    from .kernels import wendland_alpha, wendland_f
+
     ds = dx / beta_w
-    # wall lattice (spacing ds) under a fluid particle at height dx/2, half a fluid spacing off a wall particle
+    n = int(2 * h / dx) + 2
+    z0 = 0.5 * dx
+    # fluid lattice above the wall, around the particle at (0, z0)
+    lat = np.arange(-n, n + 1) * dx
+    layers = z0 + np.arange(0, n + 1) * dx
+    if dim == 2:
+        X, Z = np.meshgrid(lat, layers, indexing="ij")
+        rel = [X.ravel(), Z.ravel() - z0]
+    else:
+        X, Y, Z = np.meshgrid(lat, lat, layers, indexing="ij")
+        rel = [X.ravel(), Y.ravel(), Z.ravel() - z0]
+    rj = np.sqrt(sum(c**2 for c in rel))
+    zj = rel[-1] + z0
+    alpha = wendland_alpha(dim, h)
+    m = rho0 * dx**dim
+    pj = rho0 * g * (depth - zj)
+    rhoj = eos.density(pj, rho0, b)
+    Pj = pj / rhoj**2
+    Pi = Pj[np.argmin(rj)]
+    F = np.array([wendland_f(r, h, alpha) for r in rj])
+    a_pz = -(m * (Pi + Pj) * F * (-rel[-1])).sum()  # r_i - r_j has z component -(z_j - z0)
+    # wall lattice (spacing ds) under the particle, half a fluid spacing off a wall particle
     k = np.arange(-int(4 * h / ds) - 2, int(4 * h / ds) + 3) * ds
     offsets = [k + 0.5 * dx] if dim == 2 else np.meshgrid(k + 0.5 * dx, k + 0.5 * dx, indexing="ij")
     rho2 = sum(o**2 for o in offsets).ravel()
-    z = 0.5 * dx
-    r = np.sqrt(rho2 + z * z)
+    r = np.sqrt(rho2 + z0 * z0)
     wb = np.array([boundary_kernel(ri, h) for ri in r])
-    support = (z * wb / (r * r)).sum() / beta_w ** (dim - 1)
-    return g * depth / dx / support
+    support = (z0 * wb / (r * r)).sum() / beta_w ** (dim - 1)
+    return (g - a_pz) / support

@@ -19,6 +19,7 @@ import tomli_w
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 from .boundary import hydrostatic_k
+from .eos import tait_b
 from .tank import auto_height, auto_l1, expected_runup, runup_law, smallest_runup
 from .wavemaker import Goring
 
@@ -253,7 +254,8 @@ def resolve(case: Case) -> Resolved:
     return Resolved(
         H=H, h=case.particles.h_factor * dx, c0=c0, u_ref=u_ref,
         mk_k=case.physics.wall_k_factor * hydrostatic_k(
-            case.dim, dx, case.particles.h_factor * dx, case.physics.wall_spacing_ratio, D, g
+            case.dim, dx, case.particles.h_factor * dx, case.physics.wall_spacing_ratio, D, g,
+            case.physics.rho0, tait_b(case.physics.rho0, c0),
         ),
         l1=l1, height=height,
         runup_law_R_over_D=R_law, paddle_start=wave.t_start, paddle_duration=wave.duration, end_time=end,

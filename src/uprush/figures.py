@@ -1,5 +1,6 @@
 """Figures: the paddle motion of Shadloo et al. Fig. 2."""
 
+import io
 from pathlib import Path
 
 import matplotlib
@@ -28,8 +29,6 @@ def paddle_figure(path: Path, wave, t_rec=None, x_rec=None, u_rec=None, title=""
     for ax in (ax1, ax2):
         ax.grid(alpha=0.3)
     fig.tight_layout()
-    import io
-
     buf = io.BytesIO()
     fig.savefig(buf, format="png")
     plt.close(fig)

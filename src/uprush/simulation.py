@@ -23,6 +23,7 @@ from . import diagnostics, output
 from .breaking import BreakingDetector
 from .figures import paddle_figure
 from .runup import RunupGauge
+from .velocity_gradient import vorticity_magnitude
 
 DENSITY_BAND = (0.8, 1.25)  # rho / rho0 outside this band is unphysical for a weakly compressible run
 DT_COLLAPSE = 1e-3  # dt below this fraction of the first step means the run is blowing up
@@ -126,8 +127,6 @@ class Simulation:
     def snapshot(self):
         m = self.model
         grad = m.compute_gradient()
-        from .velocity_gradient import vorticity_magnitude
-
         self.snapshots.write(m.t, m.pos, {
             "velocity": m.vel, "speed": np.sqrt((m.vel**2).sum(axis=1)), "density": m.rho,
             "pressure": m.pressure(), "vorticity": vorticity_magnitude(grad), "neighbours": m.nnb.astype(np.int32),

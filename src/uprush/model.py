@@ -107,17 +107,17 @@ class Model:
         self.wvel[sel, 0] = up
 
     def _bin(self):
-        """Sort fluid and wall particles by cell and keep the cell tables."""
+        """Sort fluid and wall particles by cell and keep the cell tables.
+
+        Only the state is permuted: the rates, neighbour counts, gradient and SPS
+        stress are scratch arrays that the next ``evaluate`` overwrites.
+        """
         self.cells, order, self.cstart = bin_particles(self.pos, self.grid)
-        for name in ("pos", "vel", "rho", "ids", "acc", "drho", "nnb"):
+        for name in ("pos", "vel", "rho", "ids"):
             setattr(self, name, getattr(self, name)[order])
-        if self.sps:
-            self.tau = self.tau[order]
-        self.grad = self.grad[order]
         _, worder, self.wstart = bin_particles(self.wpos, self.grid)
         for name in ("wpos", "wvel", "w_piston", "w_x0"):
             setattr(self, name, getattr(self, name)[worder])
-        self._binned_pos = self.pos.copy()
 
     # -- physics ----------------------------------------------------------
     def pressure(self, rho=None):

@@ -124,19 +124,23 @@ def _segment(a, b, ds):
     return a + s * (b - a)
 
 
-def _extrude(xz, dim, width, ds, overhang=0.0):
-    """Lift x-z points to 3-D: y = 0 in 2-D; in 3-D rows at spacing ds over 0..W, continued ``overhang`` beyond."""
-    if dim == 2:
-        return np.column_stack([xz[:, 0], np.zeros(len(xz)), xz[:, 1]])
-    ny = max(1, int(np.ceil(width / ds - 1e-9)))
-    ys = np.linspace(0.0, width, ny + 1)
-    extra = ds * np.arange(1, int(np.ceil(overhang / ds - 1e-9)) + 1)
-    ys = np.concatenate([-extra[::-1], ys, width + extra])
+def _lift(xz, ys):
+    """Copies of the x-z points at each y of ``ys``."""
     out = np.empty((len(xz) * len(ys), 3))
     out[:, 0] = np.tile(xz[:, 0], len(ys))
     out[:, 1] = np.repeat(ys, len(xz))
     out[:, 2] = np.tile(xz[:, 1], len(ys))
     return out
+
+
+def _extrude(xz, dim, width, ds, overhang=0.0):
+    """Lift x-z points to 3-D: y = 0 in 2-D; in 3-D rows at spacing ds over 0..W, continued ``overhang`` beyond."""
+    if dim == 2:
+        return _lift(xz, np.zeros(1))
+    ny = max(1, int(np.ceil(width / ds - 1e-9)))
+    ys = np.linspace(0.0, width, ny + 1)
+    extra = ds * np.arange(1, int(np.ceil(overhang / ds - 1e-9)) + 1)
+    return _lift(xz, np.concatenate([-extra[::-1], ys, width + extra]))
 
 
 def build_tank(
@@ -187,14 +191,8 @@ def build_tank(
     above_beach = (X <= xt) | (Z * cb - (X - xt) * sb >= 0.5 * dx - 1e-12)
     keep = above_beach & (Z < D)
     xz = np.column_stack([X[keep], Z[keep]])
-    if dim == 2:
-        fluid = np.column_stack([xz[:, 0], np.zeros(len(xz)), xz[:, 1]])
-    else:
-        ys = 0.5 * dx + dx * np.arange(int(np.floor(width / dx)))
-        fluid = np.empty((len(xz) * len(ys), 3))
-        fluid[:, 0] = np.tile(xz[:, 0], len(ys))
-        fluid[:, 1] = np.repeat(ys, len(xz))
-        fluid[:, 2] = np.tile(xz[:, 1], len(ys))
+    ys = np.zeros(1) if dim == 2 else 0.5 * dx + dx * np.arange(int(np.floor(width / dx)))
+    fluid = _lift(xz, ys)
     b = eos.tait_b(rho0, c0)
     rho = eos.density(rho0 * g * (D - fluid[:, 2]), rho0, b)
     return Tank(dim, dx, D, beta_deg, width, float(l1), float(height), xp, fluid, rho, wall_pos, is_piston)

@@ -32,7 +32,7 @@ def test_out_of_range_names_field_and_range():
 
 def test_depth_must_be_resolved():
     with pytest.raises(case.CaseError, match="tank.depth"):
-        case.from_dict({"tank": {"depth": 0.05}, "particles": {"spacing": 0.02}})
+        case.resolve(case.from_dict({"tank": {"depth": 0.05}, "particles": {"spacing": 0.02}}))
 
 
 def test_tank_too_low_for_runup():

@@ -10,22 +10,23 @@ from __future__ import annotations
 
 import math
 import tomllib
+import typing
 from dataclasses import asdict, dataclass
 from importlib import resources
 from pathlib import Path
 from typing import Literal, Optional
 
 import tomli_w
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from .boundary import hydrostatic_k
 from .eos import tait_b
-from .tank import auto_height, auto_l1, expected_runup, runup_law, smallest_runup
+from .tank import auto_height, auto_l1, expected_runup, piston_x, runup_law, smallest_runup
 from .wavemaker import Goring
 
 
 class _Section(BaseModel):
-    model_config = ConfigDict(extra="forbid", validate_assignment=True)
+    model_config = ConfigDict(extra="forbid", validate_assignment=True, allow_inf_nan=False, strict=True)
 
 
 class TankSpec(_Section):
@@ -67,6 +68,9 @@ class TimeSpec(_Section):
     cfl: float = Field(0.3, gt=0.0, le=1.0, description="Courant number")
     end_time: Optional[float] = Field(None, gt=0.0, description="simulated end time (s); default: after run-up")
     max_steps: Optional[int] = Field(None, gt=0, description="stop after this many steps")
+    fixed_dt: Optional[float] = Field(
+        None, gt=0.0, le=1.0, description="fixed time step (s) instead of the adaptive one; unchecked, for experts"
+    )
 
 
 class OutputSpec(_Section):
@@ -88,18 +92,6 @@ class Case(_Section):
     time: TimeSpec = Field(default_factory=TimeSpec)
     output: OutputSpec = Field(default_factory=OutputSpec)
 
-    @model_validator(mode="after")
-    def _resolvable(self):
-        dx = self.particles.spacing
-        D = self.tank.depth
-        if D < 4 * dx:
-            raise ValueError(f"tank.depth = {D} must span at least 4 particles (>= {4 * dx:g} m at particles.spacing = {dx})")
-        if self.dim == 3 and self.tank.width < 4 * dx:
-            raise ValueError(f"tank.width = {self.tank.width} must span at least 4 particles (>= {4 * dx:g} m)")
-        if self.tank.height is not None and self.tank.height <= D + 2 * dx:
-            raise ValueError(f"tank.height = {self.tank.height} must exceed tank.depth + 2 dx = {D + 2 * dx:g} m")
-        return self
-
     @property
     def min_neighbours(self) -> int:
         """Run-up gauge threshold: the paper's 10 of ~74 neighbours in 3-D; in 2-D the same
@@ -119,13 +111,41 @@ class CaseError(ValueError):
         super().__init__("invalid case:\n" + "\n".join(f"  - {p}" for p in problems))
 
 
-def _allowed(model: type[BaseModel], loc: tuple) -> list[str]:
-    for part in loc[:-1]:
+def _field(loc: tuple):
+    """(section model, FieldInfo) at a location like ("wave", "height_ratio"), or (model, None)."""
+    model, field = Case, None
+    for part in loc:
+        if field is not None:
+            ann = field.annotation
+            if not (isinstance(ann, type) and issubclass(ann, BaseModel)):
+                return model, None
+            model = ann
         field = model.model_fields.get(part)
-        if field is None or not isinstance(field.annotation, type) or not issubclass(field.annotation, BaseModel):
-            return []
-        model = field.annotation
-    return sorted(model.model_fields)
+        if field is None:
+            return model, None
+    return model, field
+
+
+def _allowed_range(field) -> str:
+    """The allowed values of a field, from its constraints: '0 < x <= 0.78', 'one of ...'."""
+    args = typing.get_args(field.annotation)
+    literal = [a for a in args if typing.get_origin(a) is Literal] or (
+        [field.annotation] if typing.get_origin(field.annotation) is Literal else [])
+    if literal:
+        return "one of " + ", ".join(repr(v) for v in typing.get_args(literal[0]))
+    lo = hi = ""
+    for m in field.metadata:
+        for attr, fmt in (("gt", "{} < "), ("ge", "{} <= ")):
+            if getattr(m, attr, None) is not None:
+                lo = fmt.format(getattr(m, attr))
+        for attr, fmt in (("lt", " < {}"), ("le", " <= {}")):
+            if getattr(m, attr, None) is not None:
+                hi = fmt.format(getattr(m, attr))
+    kind = {float: "a number", int: "an integer", bool: "true or false", str: "a string"}
+    base = next((kind[a] for a in (field.annotation, *args) if a in kind), "")
+    if lo or hi:
+        return f"{lo}x{hi}" + (f" ({base})" if base else "")
+    return base
 
 
 def _explain(err: ValidationError) -> list[str]:
@@ -134,11 +154,17 @@ def _explain(err: ValidationError) -> list[str]:
         loc = tuple(str(p) for p in e["loc"])
         where = ".".join(loc) or "case"
         if e["type"] == "extra_forbidden":
-            problems.append(f"{where}: unknown key; allowed here: {', '.join(_allowed(Case, loc))}")
-        else:
-            value = e.get("input")
-            shown = "" if isinstance(value, dict) else f" (got {value!r})"
-            problems.append(f"{where}: {e['msg']}{shown}")
+            model, section = _field(loc[:-1])
+            model = section.annotation if section is not None else model
+            problems.append(f"{where}: unknown key; allowed here: {', '.join(sorted(model.model_fields))}")
+            continue
+        value = e.get("input")
+        shown = "" if isinstance(value, dict) and e["type"] != "missing" else f" = {value!r}"
+        _, field = _field(tuple(p for p in loc if not p.isdigit()))
+        allowed = _allowed_range(field) if field is not None else ""
+        if field is not None and isinstance(field.annotation, type) and issubclass(field.annotation, BaseModel):
+            allowed = f"a [{where}] table with keys {', '.join(sorted(field.annotation.model_fields))}"
+        problems.append(f"{where}{shown}: {e['msg'][:1].lower() + e['msg'][1:]}" + (f"; allowed: {allowed}" if allowed else ""))
     return problems
 
 
@@ -163,10 +189,19 @@ def load(name_or_path: str | Path) -> Case:
         text = path.read_text()
     else:
         raise CaseError([f"case: {name_or_path!r} is neither a file nor a built-in case ({', '.join(builtin_names())})"])
+    return from_toml(text, source=str(name_or_path))
+
+
+def from_toml(text: str, source: str = "case") -> Case:
+    """Validate a case given as TOML text; malformed TOML reports line and column."""
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as err:
-        raise CaseError([f"{name_or_path}: malformed TOML: {err}"]) from None
+        msg = str(err)
+        if msg.endswith("(at end of document)"):
+            lines = text.split("\n")
+            msg = msg.replace("end of document", f"line {len(lines)}, column {len(lines[-1]) + 1}")
+        raise CaseError([f"{source}: malformed TOML: {msg}"]) from None
     return from_dict(data)
 
 
@@ -220,8 +255,50 @@ class Resolved:
         return asdict(self)
 
 
+def check(case: Case) -> list[str]:
+    """Problems that involve several fields (the wave, the tank and the resolution), one message each."""
+    D = case.tank.depth
+    dx = case.particles.spacing
+    H = case.wave.height_ratio * D
+    beta = case.tank.beach_angle_deg
+    g = case.physics.g
+    problems = []
+    if D < 4 * dx:
+        problems.append(f"tank.depth = {D:g}: must span at least 4 particle spacings; allowed: >= {4 * dx:g} m "
+                        f"at particles.spacing = {dx:g}")
+    if case.dim == 3 and case.tank.width < 4 * dx:
+        problems.append(f"tank.width = {case.tank.width:g}: must span at least 4 particle spacings; allowed: "
+                        f">= {4 * dx:g} m at particles.spacing = {dx:g}")
+    if H < 2 * dx:
+        problems.append(f"wave.height_ratio = {case.wave.height_ratio:g}: the wave height H = {H:.3g} m spans under 2 "
+                        f"particle spacings (particles.spacing = {dx:g}); allowed: H/D >= {2 * dx / D:.3g}, or "
+                        f"particles.spacing <= {H / 2:.3g}")
+    height = case.tank.height if case.tank.height is not None else auto_height(H, D, beta, dx)
+    R_min = smallest_runup(case.wave.height_ratio, beta) * D
+    if case.tank.height is not None and height < D + max(R_min, 2 * dx):
+        problems.append(f"tank.height = {height:g}: the beach (it reaches the tank top) is too short for the expected "
+                        f"run-up, still water + R = {D + R_min:.3g} m; allowed: >= {D + max(R_min, 2 * dx):.3g} m")
+    wave = Goring(H, D, g, t_start=case.wave.settle_time)
+    if case.tank.l1 is not None and case.tank.l1 < wave.travel + 4 * dx:
+        problems.append(f"tank.l1 = {case.tank.l1:g}: the wave cannot fit the tank, the paddle travels "
+                        f"{wave.travel:.3g} m; allowed: >= {wave.travel + 4 * dx:.3g} m (paddle travel + 4 dx)")
+    u_ref = max(math.sqrt(g * (D + H)), math.sqrt(2.0 * g * expected_runup(case.wave.height_ratio, beta) * D))
+    if case.physics.c0 is not None and case.physics.c0 < 3.0 * u_ref:
+        problems.append(f"physics.c0 = {case.physics.c0:g}: under 3 x the largest expected speed {u_ref:.3g} m/s, "
+                        f"the fluid would compress by more than 10 %; allowed: >= {3 * u_ref:.3g} m/s")
+    l1 = case.tank.l1 if case.tank.l1 is not None else auto_l1(H, D, g)
+    x_end = piston_x(dx, case.particles.h_factor * dx) + l1 + height / math.tan(math.radians(beta))
+    for i, xg in enumerate(case.output.gauges):
+        if not 0.0 < xg < x_end:
+            problems.append(f"output.gauges[{i}] = {xg:g}: outside the tank; allowed: 0 < x < {x_end:.4g} m")
+    return problems
+
+
 def resolve(case: Case) -> Resolved:
-    """Derive h, c0, K, tank sizes and the end time; check the wave fits the tank."""
+    """Derive h, c0, K, tank sizes and the end time; raise ``CaseError`` listing every problem of ``check``."""
+    problems = check(case)
+    if problems:
+        raise CaseError(problems)
     D = case.tank.depth
     H = case.wave.height_ratio * D
     dx = case.particles.spacing
@@ -236,14 +313,6 @@ def resolve(case: Case) -> Resolved:
     l1 = math.ceil(l1 / dx - 1e-9) * dx
     height = case.tank.height if case.tank.height is not None else auto_height(H, D, beta, dx)
     wave = Goring(H, D, g, t_start=case.wave.settle_time)
-    problems = []
-    R_min = smallest_runup(case.wave.height_ratio, beta)
-    if height < D + R_min * D:
-        problems.append(f"tank.height = {height:g} m is below still water + expected run-up {D + R_min * D:.3g} m")
-    if l1 < wave.travel + 4 * dx:
-        problems.append(f"tank.l1 = {l1:g} m is shorter than the paddle travel + 4 dx = {wave.travel + 4 * dx:.3g} m")
-    if problems:
-        raise CaseError(problems)
     if case.time.end_time is not None:
         end = case.time.end_time
     else:

@@ -1,7 +1,15 @@
-"""Command line: ``uprush run``, ``uprush cases``, ``uprush show``."""
+"""Command line: ``uprush run``, ``uprush cases``, ``uprush show``.
+
+Exit codes: 0 done, 2 bad input (case file, options, output directory: nothing was
+written), 3 the run went unstable (``summary.json`` says why), 4 the output could not
+be written (disk full, permissions), 130 interrupted (a checkpoint was written).
+Errors print one line per problem and no traceback unless ``--debug``.
+"""
 
 from __future__ import annotations
 
+import contextlib
+import errno
 import json
 from pathlib import Path
 from typing import List, Optional
@@ -9,50 +17,133 @@ from typing import List, Optional
 import typer
 
 from . import case as case_mod
+from . import checkpoint, rundir
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, help="SPH simulation of solitary-wave run-up.")
+_debug = {"on": False}
+
+
+@app.callback()
+def main(debug: bool = typer.Option(False, "--debug", help="show Python tracebacks on errors")):
+    """uprush: weakly compressible SPH of solitary waves running up plane beaches."""
+    _debug["on"] = debug
+
+
+def _fail(code: int, message: str):
+    typer.echo(f"error: {message}", err=True)
+    raise typer.Exit(code)
+
+
+@contextlib.contextmanager
+def _errors():
+    """Map every expected failure to a message and an exit code (see the module docstring)."""
+    from .simulation import InstabilityError, Interrupted
+
+    try:
+        yield
+    except typer.Exit:
+        raise
+    except Exception as err:
+        if _debug["on"]:
+            raise
+        if isinstance(err, case_mod.CaseError):
+            _fail(2, str(err))
+        if isinstance(err, (rundir.RunDirError, checkpoint.CheckpointError)):
+            _fail(2, str(err))
+        if isinstance(err, InstabilityError):
+            _fail(3, f"{err}\n  the last good particles are in last_good.vtu; summary.json has status 'failed'")
+        if isinstance(err, Interrupted):
+            _fail(130, f"{err}; continue with `uprush run --resume {err.path.parent}`")
+        if isinstance(err, OSError):
+            hint = {errno.ENOSPC: "free some disk space, then resume with `uprush run --resume DIR`",
+                    errno.EACCES: "choose a directory you can write to with --out",
+                    errno.EROFS: "choose a writable directory with --out"}.get(err.errno, "")
+            _fail(4, f"cannot write {err.filename or 'output'}: {err.strerror or err}" + (f"; {hint}" if hint else ""))
+        raise
 
 
 def _load(case: str, settings: list[str]):
-    try:
-        return case_mod.apply_overrides(case_mod.load(case), settings or [])
-    except case_mod.CaseError as err:
-        typer.echo(f"error: {err}", err=True)
-        raise typer.Exit(2)
+    c = case_mod.apply_overrides(case_mod.load(case), settings or [])
+    case_mod.resolve(c)  # every cross-field problem, before any work
+    return c
 
 
 @app.command()
 def run(
-    case: str = typer.Argument(..., help="built-in case name (see `uprush cases`) or path to a TOML case file"),
+    case: Optional[str] = typer.Argument(None, help="built-in case name (see `uprush cases`) or path to a TOML case file"),
     out: Optional[Path] = typer.Option(None, "--out", "-o", help="output directory [default: runs/<case name>]"),
     set_: List[str] = typer.Option([], "--set", "-s", help="override a field, e.g. --set wave.height_ratio=0.2"),
     threads: Optional[int] = typer.Option(None, "--threads", "-t", min=1, help="numba threads [default: all cores]"),
     progress: bool = typer.Option(True, help="show a progress bar"),
+    checkpoint_every: str = typer.Option(
+        "10min", "--checkpoint-every", help="checkpoint interval: simulated seconds ('0.5s') or wall minutes "
+        "('10min'); 'off' for none (a checkpoint is still written at the end and on Ctrl-C)"),
+    resume: Optional[Path] = typer.Option(None, "--resume", help="continue the run in this directory from its checkpoint"),
+    overwrite: bool = typer.Option(False, "--overwrite", help="replace the results of another case in --out"),
 ):
-    """Run one case and write summary.json, timeseries.csv, particle snapshots and paddle.png."""
-    c = _load(case, set_)
-    try:
-        case_mod.resolve(c)
-    except case_mod.CaseError as err:
-        typer.echo(f"error: {err}", err=True)
-        raise typer.Exit(2)
+    """Run one case and write summary.json, timeseries.csv, particle snapshots, paddle.png and checkpoint.h5."""
+    with _errors():
+        try:
+            every = checkpoint.Every.parse(checkpoint_every)
+        except ValueError as err:
+            _fail(2, str(err))
+        if resume is not None:
+            if case is not None or set_ or out is not None:
+                _fail(2, "--resume DIR continues the case stored in DIR: give no CASE, --set or --out with it")
+            _resume(resume, every, threads, progress)
+            return
+        if case is None:
+            _fail(2, "missing CASE: a built-in case name (see `uprush cases`) or a TOML file")
+        c = _load(case, set_)
+        out = out or Path("runs") / c.name
+        rundir.claim(out, c, overwrite)
+        _set_threads(threads)
+        from .model import Model
+        from .simulation import Simulation
+
+        typer.echo(f"uprush: case {c.name} ({c.dim}-D), {_threads()} thread(s), output in {out}")
+        model = Model(c)
+        typer.echo(f"  {model.n_fluid} fluid + {model.n_wall} wall particles, end time {model.resolved.end_time:.3f} s")
+        out.mkdir(parents=True, exist_ok=True)
+        from .output import atomic_write_text
+
+        atomic_write_text(out / rundir.CASE_FILE, c.to_toml())
+        _report(Simulation(model, out_dir=out, progress=progress, checkpoint_every=every).run())
+
+
+def _resume(out: Path, every, threads, progress):
+    from .model import Model
+    from .simulation import Simulation
+
+    ckpt = out / checkpoint.FILENAME
+    if not ckpt.exists():
+        _fail(2, f"--resume {out}: no {checkpoint.FILENAME} there (was the run started with this uprush?)")
+    _set_threads(threads)
+    sim = Simulation.resume(out, Model, progress=progress, checkpoint_every=every)
+    m = sim.model
+    if m.t >= m.resolved.end_time - 1e-12 and rundir.status(out) == "completed":
+        typer.echo(f"uprush: {out} is already complete (t = {m.t:.3f} s)")
+        _report(json.loads((out / "summary.json").read_text()))
+        return
+    typer.echo(f"uprush: resuming case {m.case.name} ({m.case.dim}-D) at t = {m.t:.4f} s (step {m.steps}), "
+               f"{_threads()} thread(s), output in {out}")
+    _report(sim.run())
+
+
+def _set_threads(threads):
     import numba
 
     if threads:
         numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))
-    from .model import Model
-    from .simulation import InstabilityError, Simulation
 
-    out = out or Path("runs") / c.name
-    typer.echo(f"uprush: case {c.name} ({c.dim}-D), {numba.get_num_threads()} thread(s), output in {out}")
-    model = Model(c)
-    typer.echo(f"  {model.n_fluid} fluid + {model.n_wall} wall particles, end time {model.resolved.end_time:.3f} s")
-    sim = Simulation(model, out_dir=out, progress=progress)
-    try:
-        s = sim.run()
-    except InstabilityError as err:
-        typer.echo(f"error: {err}", err=True)
-        raise typer.Exit(3)
+
+def _threads():
+    import numba
+
+    return numba.get_num_threads()
+
+
+def _report(s: dict):
     typer.echo(
         f"  R/D = {s['R_over_D']:.4f} (run-up law {s['runup_law_R_over_D']:.4f}) at t = {s['t_runup_s']:.3f} s; "
         f"breaking: {s['breaking']}; u_max = {s['u_max']:.3f} m/s; omega_max = {s['omega_max']:.1f} 1/s"
@@ -78,14 +169,11 @@ def show(
     resolved: bool = typer.Option(False, "--resolved", help="also print the derived numbers (h, c0, tank sizes)"),
 ):
     """Print the fully resolved case as TOML."""
-    c = _load(case, set_)
-    typer.echo(c.to_toml())
-    if resolved:
-        try:
+    with _errors():
+        c = _load(case, set_)
+        typer.echo(c.to_toml())
+        if resolved:
             typer.echo(json.dumps(case_mod.resolve(c).as_dict(), indent=2, default=float))
-        except case_mod.CaseError as err:
-            typer.echo(f"error: {err}", err=True)
-            raise typer.Exit(2)
 
 
 if __name__ == "__main__":

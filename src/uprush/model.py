@@ -87,6 +87,29 @@ class Model:
         self._bin()
         self.evaluate(self.pos, self.vel, self.rho, self.t)
 
+    # -- state ------------------------------------------------------------
+    #: arrays that, with t, steps and nu_t_max, determine every later step bit for bit: the
+    #: particle state, the rates of the last evaluation (the next dt and the run-up gauge read
+    #: them) and the cell tables of the last binning (diagnostics between steps use them)
+    STATE = ("pos", "vel", "rho", "ids", "acc", "nnb", "cells", "cstart",
+             "wpos", "wvel", "w_piston", "w_x0", "wstart")
+
+    def state(self) -> dict:
+        """Everything a checkpoint needs to continue this model exactly."""
+        d = {name: getattr(self, name) for name in self.STATE}
+        d.update(t=self.t, steps=self.steps, nu_t_max=self.nu_t_max)
+        return d
+
+    def set_state(self, d: dict):
+        """Restore a ``state()`` (from a model built from the same case)."""
+        for name in self.STATE:
+            old = getattr(self, name)
+            new = np.asarray(d[name], dtype=old.dtype)
+            if name in ("pos", "wpos") and new.shape != old.shape:
+                raise ValueError(f"checkpoint has {new.shape[0]} {name} rows, this case builds {old.shape[0]}")
+            setattr(self, name, new)
+        self.t, self.steps, self.nu_t_max = float(d["t"]), int(d["steps"]), float(d["nu_t_max"])
+
     # -- geometry ---------------------------------------------------------
     @property
     def n_fluid(self) -> int:
@@ -163,11 +186,14 @@ class Model:
         """One predictor-corrector step of size dt: bin, rates at t^n, predictor, rates at t^n + dt/2, corrector."""
         self._bin()
         t = self.t
-        drift = dt * float(np.sqrt((self.vel**2).sum(axis=1).max()))
+        speed2 = (self.vel**2).sum(axis=1)
+        i = int(np.argmax(speed2))
+        drift = dt * float(np.sqrt(speed2[i]))
         if drift > (CELL_MARGIN - 1.0) * 2.0 * self.prm[P.H]:
             raise FloatingPointError(
-                f"time step {dt:.3g} s moves particles {drift:.3g} m in one step, more than the cell margin; "
-                "lower time.cfl"
+                f"dt = {dt:.3g} s moves the fastest particle (id {self.ids[i]}, |v| = {np.sqrt(speed2[i]):.3g} m/s, "
+                f"at {self.pos[i].round(4).tolist()}) {drift:.3g} m in one step, more than the cell margin "
+                f"{(CELL_MARGIN - 1.0) * 2.0 * self.prm[P.H]:.3g} m; lower time.cfl (or time.fixed_dt)"
             )
         self.evaluate(self.pos, self.vel, self.rho, t)
         pos_h = self.pos + 0.5 * dt * self.vel

@@ -6,20 +6,28 @@
 
 Each step advances the model; the run-up gauge reads every step; diagnostics,
 breaking detection and callbacks run every ``output.sample_interval``; particle
-snapshots every ``output.snapshot_interval``.  A run that goes unstable (non-finite
-values, density out of band, a collapsing time step, a particle leaving the
-domain) stops with ``InstabilityError`` saying when, where and what.
+snapshots every ``output.snapshot_interval``; checkpoints every ``checkpoint_every``
+(simulated seconds or wall minutes, see ``checkpoint.Every``) and at the end.
+
+A run that goes unstable (non-finite values, density out of band, a collapsing
+time step, a particle leaving the domain) stops with ``InstabilityError`` saying
+when, where and what; ``summary.json`` then has ``status = "failed"`` and the
+reason, and ``last_good.vtu`` the particles at the last sample that passed every
+check.  SIGINT (Ctrl-C) stops at the end of the current step with a checkpoint
+and raises ``Interrupted``; ``Simulation.resume`` continues from the checkpoint.
 """
 
 from __future__ import annotations
 
+import signal
+import threading
 import time
 from pathlib import Path
 from typing import Callable
 
 import numpy as np
 
-from . import diagnostics, output
+from . import checkpoint, diagnostics, output
 from .breaking import BreakingDetector
 from .figures import paddle_figure
 from .runup import RunupGauge
@@ -27,6 +35,7 @@ from .velocity_gradient import vorticity_magnitude
 
 DENSITY_BAND = (0.8, 1.25)  # rho / rho0 outside this band is unphysical for a weakly compressible run
 DT_COLLAPSE = 1e-3  # dt below this fraction of the first step means the run is blowing up
+DEFAULT_CHECKPOINT = checkpoint.Every(10.0, "min")
 
 
 class InstabilityError(RuntimeError):
@@ -40,10 +49,19 @@ class InstabilityError(RuntimeError):
         )
 
 
+class Interrupted(Exception):
+    """The run was stopped by SIGINT after writing a checkpoint at time ``t``."""
+
+    def __init__(self, t: float, path):
+        self.t, self.path = t, path
+        super().__init__(f"interrupted at t = {t:.6g} s; checkpoint in {path}")
+
+
 class Simulation:
     """Runs a model to its end time, sampling diagnostics and writing output into ``out_dir``."""
 
-    def __init__(self, model, out_dir: str | Path | None = None, callbacks: list[Callable] = (), progress=False):
+    def __init__(self, model, out_dir: str | Path | None = None, callbacks: list[Callable] = (), progress=False,
+                 checkpoint_every: checkpoint.Every | None = DEFAULT_CHECKPOINT):
         self.model = model
         self.case = model.case
         self.out_dir = Path(out_dir) if out_dir is not None else None
@@ -61,6 +79,12 @@ class Simulation:
         self.omega_max = (0.0, float("nan"))
         self.dt0 = None
         self.wall_s = 0.0
+        self.dt = 0.0  # the last step taken
+        self.next_sample = self.next_snap = model.t
+        self.checkpoint_every = checkpoint_every
+        self.next_checkpoint = model.t + checkpoint_every.value if checkpoint_every else None
+        self._good = None  # (t, pos, vel, rho, ids) at the last sample that passed every check
+        self._stop = False
         gauges = self.case.output.gauges
         self.header = [
             "t", "shoreline_x", "shoreline_z", "runup", "paddle_x", "paddle_u", "kinetic", "potential",
@@ -92,6 +116,7 @@ class Simulation:
         if m.t >= m.wave.t_start:
             self.breaking.update(m.t, m.pos, m.nnb)
         self._check_density()
+        self._good = (m.t, m.pos, m.vel, m.rho, m.ids)
         for cb in self.callbacks:
             cb(self)
 
@@ -110,12 +135,15 @@ class Simulation:
 
     def _checked_dt(self):
         m = self.model
+        fixed = self.case.time.fixed_dt
         dt = m.stable_dt()
         if not np.isfinite(dt):
             bad = np.flatnonzero(~np.isfinite(m.acc).all(axis=1) | ~np.isfinite(m.vel).all(axis=1))
             i = bad[0] if bad.size else 0
             self._fail("non-finite velocity or acceleration",
                        f"{bad.size} particle(s), first id {m.ids[i]} at {m.pos[i].tolist()}")
+        if fixed:
+            return fixed
         if self.dt0 is None:
             self.dt0 = dt
         elif dt < DT_COLLAPSE * self.dt0:
@@ -133,8 +161,69 @@ class Simulation:
             "id": m.ids.astype(np.int64),
         })
 
+    # -- checkpoints ------------------------------------------------------
+    def state(self) -> dict:
+        """The workflow state a checkpoint needs (the model's is in ``Model.state``)."""
+        return {
+            "R": self.runup.R, "t_R": self.runup.t_R, "x_R": self.runup.x_R, "last": list(self.runup.last),
+            "u_max": list(self.u_max), "omega_max": list(self.omega_max), "dt0": self.dt0, "dt": self.dt,
+            "ep0": self._ep0, "t_break": self.breaking.t_break, "where": self.breaking.where,
+            "next_sample": self.next_sample, "next_snap": self.next_snap, "wall_s": self.wall_s,
+            "snapshots": self.snapshots.entries if self.snapshots else [],
+            "rows": np.array(self.rows, dtype=np.float64).reshape(len(self.rows), len(self.header)),
+        }
+
+    def set_state(self, d: dict):
+        self.runup.R, self.runup.t_R, self.runup.x_R = d["R"], d["t_R"], d["x_R"]
+        self.runup.last = tuple(d["last"])
+        self.u_max, self.omega_max = tuple(d["u_max"]), tuple(d["omega_max"])
+        self.dt0, self.dt, self._ep0 = d["dt0"], d["dt"], d["ep0"]
+        self.breaking.t_break = d["t_break"]
+        self.breaking.where = tuple(d["where"]) if d["where"] is not None else None
+        self.next_sample, self.next_snap, self.wall_s = d["next_sample"], d["next_snap"], d["wall_s"]
+        if self.snapshots:
+            self.snapshots.entries = [tuple(e) for e in d["snapshots"]]
+        self.rows = [list(r) for r in np.asarray(d["rows"]).tolist()]
+        if self.checkpoint_every:
+            self.next_checkpoint = self.model.t + self.checkpoint_every.value
+
+    @classmethod
+    def resume(cls, out_dir, model_factory, **kwargs) -> "Simulation":
+        """The simulation of ``out_dir/checkpoint.h5``, ready to ``run`` on.
+
+        ``model_factory(case)`` builds the model (``Model``); its state is then replaced by the checkpoint's.
+        """
+        from . import case as case_mod
+
+        path = Path(out_dir) / checkpoint.FILENAME
+        c = case_mod.from_toml(checkpoint.read_case_toml(path))
+        model = model_factory(c)
+        model_state, sim_state = checkpoint.load(path)
+        try:
+            model.set_state(model_state)
+        except (KeyError, ValueError) as err:
+            raise checkpoint.CheckpointError(f"{path}: does not fit its case ({err})") from None
+        sim = cls(model, out_dir=out_dir, **kwargs)
+        sim.set_state(sim_state)
+        return sim
+
+    def write_checkpoint(self):
+        checkpoint.save(self.out_dir / checkpoint.FILENAME, self.model, self.state(), self.case.to_toml())
+        output.write_csv(self.out_dir / "timeseries.csv", self.header, self.rows)
+
+    def _checkpoint_due(self, wall_start) -> bool:
+        every = self.checkpoint_every
+        if not (every and self.out_dir):
+            return False
+        now = self.model.t if every.unit == "s" else (time.perf_counter() - wall_start) / 60.0
+        if now >= self.next_checkpoint - 1e-12:
+            self.next_checkpoint = now + every.value
+            return True
+        return False
+
     # -- the loop ---------------------------------------------------------
     def run(self, end_time: float | None = None) -> dict:
+        """Step to ``end_time`` (default: the case's end) and return the summary; see the module docstring."""
         m = self.model
         end = end_time if end_time is not None else m.resolved.end_time
         max_steps = self.case.time.max_steps
@@ -142,47 +231,87 @@ class Simulation:
         if self.out_dir:
             self.out_dir.mkdir(parents=True, exist_ok=True)
             output.write_points_vtu(self.out_dir / "walls.vtu", m.wpos, {"velocity": m.wvel})
-        next_sample = m.t
-        next_snap = m.t
         start = time.perf_counter()
+        wall0 = self.wall_s
         bar = _Progress(end, m.t) if self.progress else None
         steps0 = m.steps
+        restore = self._catch_sigint()
         try:
-            dt = 0.0
-            while m.t < end - 1e-12 and (max_steps is None or m.steps - steps0 < max_steps):
-                if m.t >= next_sample - 1e-12:
-                    self.sample(dt)
-                    next_sample += out.sample_interval
-                if self.snapshots and m.t >= next_snap - 1e-12:
+            while m.t < end - 1e-12 and (max_steps is None or m.steps < max_steps):
+                if m.t >= self.next_sample - 1e-12:
+                    self.sample(self.dt)
+                    self.next_sample += out.sample_interval
+                if self.snapshots and m.t >= self.next_snap - 1e-12:
                     self.snapshot()
-                    next_snap += out.snapshot_interval
-                dt = self._checked_dt()
+                    self.next_snap += out.snapshot_interval
+                if self._stop or self._checkpoint_due(start):
+                    self.wall_s = wall0 + time.perf_counter() - start
+                    self.write_checkpoint()
+                    if self._stop:
+                        raise Interrupted(m.t, self.out_dir / checkpoint.FILENAME)
+                self.dt = self._checked_dt()
                 try:
-                    m.step(dt)
+                    m.step(self.dt)
                 except ValueError as err:  # a particle left the cell grid
                     self._fail("position", str(err))
+                except FloatingPointError as err:  # the step outran the cell margin
+                    self._fail("time step", str(err))
                 self.runup.update(m.t, m.pos, m.nnb)
                 if bar:
                     bar.update(m.t, m.steps - steps0, time.perf_counter() - start)
-            self.sample(dt)
+            self.sample(self.dt)
             if self.snapshots:
                 self.snapshot()
+        except InstabilityError as err:
+            self.wall_s = wall0 + time.perf_counter() - start
+            if self.out_dir:
+                self._write_failure(err)
+            raise
+        except Interrupted:
+            self.wall_s = wall0 + time.perf_counter() - start
+            self.write_outputs(self.summary(status="interrupted"))
+            raise
         finally:
+            restore()
             if bar:
                 bar.close()
-            self.wall_s += time.perf_counter() - start
-            self.steps_run = m.steps - steps0
+        self.wall_s = wall0 + time.perf_counter() - start
         summary = self.summary()
         if self.out_dir:
+            self.write_checkpoint()
             self.write_outputs(summary)
         return summary
 
-    def summary(self) -> dict:
+    def _catch_sigint(self):
+        """Turn SIGINT into a clean stop at the next step boundary; return the function that undoes it."""
+        if threading.current_thread() is not threading.main_thread() or not self.out_dir:
+            return lambda: None
+
+        def handler(signum, frame):
+            if self._stop:  # a second Ctrl-C: stop now
+                raise KeyboardInterrupt
+            self._stop = True
+
+        old = signal.signal(signal.SIGINT, handler)
+        return lambda: signal.signal(signal.SIGINT, old)
+
+    def _write_failure(self, err: InstabilityError):
+        """summary.json with status failed, the time series so far, and the last good particles."""
+        if self._good is not None:
+            t, pos, vel, rho, ids = self._good
+            output.write_points_vtu(self.out_dir / "last_good.vtu", pos, {
+                "velocity": vel, "speed": np.sqrt((vel**2).sum(axis=1)), "density": rho,
+                "pressure": self.model.pressure(rho), "id": ids.astype(np.int64),
+            })
+        self.write_outputs(self.summary(status="failed", reason=err.diagnosis))
+
+    def summary(self, status: str = "completed", reason: dict | None = None) -> dict:
         m = self.model
         D = self.case.tank.depth
         R = self.runup.R
         return {
-            "status": "completed",
+            "status": status,
+            "reason": reason,
             "R_over_D": R / D,
             "runup_m": R,
             "t_runup_s": self.runup.t_R,
@@ -191,6 +320,7 @@ class Simulation:
             "t_u_max_s": self.u_max[1],
             "omega_max": self.omega_max[0],
             "t_omega_max_s": self.omega_max[1],
+            "last_good_t_s": self._good[0] if self._good else None,
             "breaking": self.breaking.regime(self.runup.t_R),
             "t_break_s": self.breaking.t_break,
             "break_xz_m": self.breaking.where,
@@ -199,7 +329,7 @@ class Simulation:
             "steps": m.steps,
             "sim_time_s": m.t,
             "wall_s": self.wall_s,
-            "particle_steps_per_s": (m.n_fluid + m.n_wall) * self.steps_run / self.wall_s if self.wall_s else 0.0,
+            "particle_steps_per_s": (m.n_fluid + m.n_wall) * m.steps / self.wall_s if self.wall_s else 0.0,
             "wall_s_per_sim_s": self.wall_s / max(m.t, 1e-300),
             "runup_law_R_over_D": m.resolved.runup_law_R_over_D,
             "resolved": m.resolved.as_dict(),

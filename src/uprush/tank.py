@@ -63,6 +63,11 @@ def auto_l1(H: float, D: float, g: float = 9.81) -> float:
     return wave.stroke + np.arccosh(np.sqrt(20.0)) / wave.k
 
 
+def piston_x(dx: float, h: float) -> float:
+    """Rest x of the piston: the first whole spacing more than 2h from the back wall."""
+    return dx * float(np.ceil(2.0 * h / dx + 1e-9))
+
+
 def auto_height(H: float, D: float, beta_deg: float, dx: float) -> float:
     """Tank height D + 1.5 R + 4 dx, R from ``expected_runup``."""
     return D + 1.5 * expected_runup(H / D, beta_deg) * D + 4.0 * dx
@@ -154,7 +159,7 @@ def build_tank(
         height = auto_height(H, D, beta_deg, dx)
     tb = np.tan(np.radians(beta_deg))
     reach = 2.0 * h  # kernel support: how far past a corner a wall must go
-    xp = dx * np.ceil(reach / dx + 1e-9)
+    xp = piston_x(dx, h)
     xt = xp + l1
     xe = xt + height / tb
     ds = dx / wall_ratio

@@ -14,11 +14,13 @@ import typing
 from dataclasses import asdict, dataclass
 from importlib import resources
 from pathlib import Path
+from types import SimpleNamespace
 from typing import Literal, Optional
 
 import tomli_w
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
+from . import profiles
 from .boundary import hydrostatic_k
 from .eos import tait_b
 from .tank import auto_height, auto_l1, expected_runup, piston_x, runup_law, smallest_runup
@@ -77,6 +79,9 @@ class OutputSpec(_Section):
     snapshot_interval: float = Field(0.5, gt=0.0, description="simulated time between particle snapshots (s)")
     sample_interval: float = Field(0.01, gt=0.0, description="simulated time between diagnostics samples (s)")
     gauges: list[float] = Field(default_factory=list, description="x of free-surface gauges (m)")
+    profile_t_star: list[float] = Field(
+        default_factory=list, description="record eta(x) at these lab times t* = t sqrt(g/D) (BP4 origin, see profiles)"
+    )
     runup_min_neighbours: Optional[int] = Field(
         None, ge=0, le=200, description="neighbours a run-up particle needs; default 10 in 3-D, 3 in 2-D"
     )
@@ -269,10 +274,10 @@ def check(case: Case) -> list[str]:
     if case.dim == 3 and case.tank.width < 4 * dx:
         problems.append(f"tank.width = {case.tank.width:g}: must span at least 4 particle spacings; allowed: "
                         f">= {4 * dx:g} m at particles.spacing = {dx:g}")
-    if H < 2 * dx:
-        problems.append(f"wave.height_ratio = {case.wave.height_ratio:g}: the wave height H = {H:.3g} m spans under 2 "
-                        f"particle spacings (particles.spacing = {dx:g}); allowed: H/D >= {2 * dx / D:.3g}, or "
-                        f"particles.spacing <= {H / 2:.3g}")
+    if H < dx:  # the paper's coarsest level (Table 1) has H = 1.33 dx
+        problems.append(f"wave.height_ratio = {case.wave.height_ratio:g}: the wave height H = {H:.3g} m is under one "
+                        f"particle spacing (particles.spacing = {dx:g}); allowed: H/D >= {dx / D:.3g}, or "
+                        f"particles.spacing <= {H:.3g}")
     height = case.tank.height if case.tank.height is not None else auto_height(H, D, beta, dx)
     R_min = smallest_runup(case.wave.height_ratio, beta) * D
     if case.tank.height is not None and height < D + max(R_min, 2 * dx):
@@ -320,6 +325,10 @@ def resolve(case: Case) -> Resolved:
         tb = math.tan(math.radians(beta))
         climb = math.sqrt(2.0 * R_exp * D / g) / math.sin(math.radians(beta))
         end = wave.t_mid + (l1 + D / tb) / wave.celerity + 2.0 * climb + 0.5
+        if case.output.profile_t_star:  # run past the last requested profile
+            xp = piston_x(dx, case.particles.h_factor * dx)
+            at = SimpleNamespace(x_toe=xp + l1, x_piston=xp)
+            end = max(end, profiles.model_time(max(case.output.profile_t_star), wave, at, g) + 0.05)
     return Resolved(
         H=H, h=case.particles.h_factor * dx, c0=c0, u_ref=u_ref,
         mk_k=case.physics.wall_k_factor * hydrostatic_k(

@@ -48,7 +48,9 @@ def _errors():
             raise
         if isinstance(err, case_mod.CaseError):
             _fail(2, str(err))
-        if isinstance(err, (rundir.RunDirError, checkpoint.CheckpointError)):
+        from .study import StudyError
+
+        if isinstance(err, (rundir.RunDirError, checkpoint.CheckpointError, StudyError)):
             _fail(2, str(err))
         if isinstance(err, InstabilityError):
             _fail(3, f"{err}\n  the last good particles are in last_good.vtu; summary.json has status 'failed'")
@@ -149,6 +151,77 @@ def _report(s: dict):
         f"breaking: {s['breaking']}; u_max = {s['u_max']:.3f} m/s; omega_max = {s['omega_max']:.1f} 1/s"
     )
     typer.echo(f"  {s['steps']} steps in {s['wall_s']:.1f} s, {s['particle_steps_per_s'] / 1e6:.3f} M particle-steps/s")
+
+
+@app.command()
+def study(
+    name: Optional[str] = typer.Argument(None, help="built-in study (convergence, parameter, viscosity, bp4) or TOML file"),
+    dim: int = typer.Option(2, "--dim", min=2, max=3, help="run the 2-D or the 3-D version"),
+    out: Optional[Path] = typer.Option(None, "--out", "-o", help="study directory [default: runs/<study>-<dim>d]"),
+    status: Optional[Path] = typer.Option(None, "--status", help="show done / running / failed cases of this study directory"),
+    workers: Optional[int] = typer.Option(None, "--workers", min=1, help="local workers, or batch jobs with --cluster "
+                                          "[default: cores // threads]"),
+    threads: int = typer.Option(1, "--threads", "-t", min=1, help="numba threads per case"),
+    scheduler: Optional[str] = typer.Option(None, "--scheduler", help="address of a running dask scheduler"),
+    cluster: Optional[str] = typer.Option(None, "--cluster", help="submit workers as batch jobs: slurm or pbs "
+                                          "(needs the 'cluster' extra: dask-jobqueue)"),
+    queue: Optional[str] = typer.Option(None, "--queue", help="batch queue / partition"),
+    walltime: str = typer.Option("04:00:00", "--walltime", help="batch job wall time"),
+    cores: Optional[int] = typer.Option(None, "--cores", help="cores per batch job [default: --threads]"),
+    memory: str = typer.Option("8GB", "--memory", help="memory per batch job"),
+    account: Optional[str] = typer.Option(None, "--account", help="batch account / project"),
+    job_script: bool = typer.Option(False, "--job-script", help="print the batch job script --cluster would submit, and stop"),
+    checkpoint_every: str = typer.Option("2min", "--checkpoint-every", help="checkpoint interval of each case"),
+    progress: bool = typer.Option(True, help="show the study progress bar"),
+):
+    """Run a study (a base case and the cases to vary) on dask; finished cases are never re-run."""
+    from . import study as study_mod
+    from . import sweep
+
+    with _errors():
+        if status is not None:
+            if not (status / study_mod.STUDY_FILE).exists():
+                _fail(2, f"--status {status}: no {study_mod.STUDY_FILE} there")
+            for line in sweep.status_lines(status):
+                typer.echo(line)
+            return
+        if name is None:
+            _fail(2, "missing NAME: a built-in study (see `uprush studies`) or a study TOML file")
+        if cluster not in (None, "slurm", "pbs"):
+            _fail(2, f"--cluster = {cluster!r}: allowed: slurm, pbs")
+        opts = sweep.ClusterOptions(scheduler=scheduler, cluster=cluster, workers=workers, threads=threads,
+                                    queue=queue, walltime=walltime, cores=cores, memory=memory, account=account)
+        if job_script:
+            if not cluster:
+                _fail(2, "--job-script needs --cluster slurm|pbs")
+            jq = sweep.jobqueue_cluster(opts)
+            typer.echo(jq.job_script())
+            jq.close()
+            return
+        try:
+            checkpoint.Every.parse(checkpoint_every)
+        except ValueError as err:
+            _fail(2, str(err))
+        spec, where = study_mod.load(name)
+        plan = study_mod.plan(spec, dim, where)
+        out = out or Path("runs") / f"{spec.name}-{dim}d"
+        study_mod.claim(out, spec, dim, where)
+        typer.echo(f"uprush study {spec.name} ({dim}-D) into {out}")
+        rows = sweep.run(out, plan, opts, checkpoint_every=checkpoint_every, progress=progress, log=typer.echo)
+        failed = [r for r in rows if r["status"] == "failed"]
+        typer.echo(f"  table: {out / 'table.csv'} ({len(rows)} rows, {len(failed)} failed)")
+        if failed:
+            raise typer.Exit(1)
+
+
+@app.command()
+def studies():
+    """List the built-in studies."""
+    from . import study as study_mod
+
+    for n in study_mod.builtin_names():
+        spec, _ = study_mod.load(n)
+        typer.echo(f"{n:14s} {len(spec.case) or 1:3d} case(s)  {spec.description}")
 
 
 @app.command()

@@ -22,7 +22,7 @@ from . import checkpoint
 
 CASE_FILE = "case.toml"
 OUTPUTS = (CASE_FILE, "summary.json", "timeseries.csv", "particles.pvd", "walls.vtu", "paddle.png",
-           "last_good.vtu", checkpoint.FILENAME)
+           "last_good.vtu", "profiles.csv", checkpoint.FILENAME)
 OUTPUT_DIRS = ("particles",)
 
 

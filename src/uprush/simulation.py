@@ -27,7 +27,7 @@ from typing import Callable
 
 import numpy as np
 
-from . import checkpoint, diagnostics, output
+from . import checkpoint, diagnostics, output, profiles
 from .breaking import BreakingDetector
 from .figures import paddle_figure
 from .runup import RunupGauge
@@ -84,6 +84,10 @@ class Simulation:
         self.checkpoint_every = checkpoint_every
         self.next_checkpoint = model.t + checkpoint_every.value if checkpoint_every else None
         self._good = None  # (t, pos, vel, rho, ids) at the last sample that passed every check
+        self.profile_times = [profiles.model_time(ts, model.wave, tank, self.case.physics.g)
+                              for ts in self.case.output.profile_t_star]
+        self.next_profile = 0
+        self.profile_rows: list[list] = []
         self._stop = False
         gauges = self.case.output.gauges
         self.header = [
@@ -161,6 +165,18 @@ class Simulation:
             "id": m.ids.astype(np.int64),
         })
 
+    PROFILE_HEADER = ["t_star", "t", "x", "x_over_d", "eta_over_d"]
+
+    def record_profile(self):
+        """Free-surface profile at the next requested t* (see ``profiles``)."""
+        m = self.model
+        ts = self.case.output.profile_t_star[self.next_profile]
+        x, eta = profiles.surface_profile(m.pos, m.nnb, self.case.min_neighbours, self.case.particles.spacing,
+                                          self.case.tank.depth, m.tank.x_end)
+        xd, ed = profiles.to_lab(x, eta, m.tank)
+        self.profile_rows += [[ts, m.t, a, b, c] for a, b, c in zip(x, xd, ed)]
+        self.next_profile += 1
+
     # -- checkpoints ------------------------------------------------------
     def state(self) -> dict:
         """The workflow state a checkpoint needs (the model's is in ``Model.state``)."""
@@ -171,6 +187,8 @@ class Simulation:
             "next_sample": self.next_sample, "next_snap": self.next_snap, "wall_s": self.wall_s,
             "snapshots": self.snapshots.entries if self.snapshots else [],
             "rows": np.array(self.rows, dtype=np.float64).reshape(len(self.rows), len(self.header)),
+            "next_profile": self.next_profile,
+            "profile_rows": np.array(self.profile_rows, dtype=np.float64).reshape(len(self.profile_rows), 5),
         }
 
     def set_state(self, d: dict):
@@ -184,6 +202,8 @@ class Simulation:
         if self.snapshots:
             self.snapshots.entries = [tuple(e) for e in d["snapshots"]]
         self.rows = [list(r) for r in np.asarray(d["rows"]).tolist()]
+        self.next_profile = d["next_profile"]
+        self.profile_rows = [list(r) for r in np.asarray(d["profile_rows"]).tolist()]
         if self.checkpoint_every:
             self.next_checkpoint = self.model.t + self.checkpoint_every.value
 
@@ -209,7 +229,12 @@ class Simulation:
 
     def write_checkpoint(self):
         checkpoint.save(self.out_dir / checkpoint.FILENAME, self.model, self.state(), self.case.to_toml())
+        self.write_tables()
+
+    def write_tables(self):
         output.write_csv(self.out_dir / "timeseries.csv", self.header, self.rows)
+        if self.profile_times:
+            output.write_csv(self.out_dir / "profiles.csv", self.PROFILE_HEADER, self.profile_rows)
 
     def _checkpoint_due(self, wall_start) -> bool:
         every = self.checkpoint_every
@@ -257,6 +282,8 @@ class Simulation:
                 except FloatingPointError as err:  # the step outran the cell margin
                     self._fail("time step", str(err))
                 self.runup.update(m.t, m.pos, m.nnb)
+                if self.next_profile < len(self.profile_times) and m.t >= self.profile_times[self.next_profile]:
+                    self.record_profile()
                 if bar:
                     bar.update(m.t, m.steps - steps0, time.perf_counter() - start)
             self.sample(self.dt)
@@ -340,7 +367,7 @@ class Simulation:
 
     def write_outputs(self, summary):
         d = self.out_dir
-        output.write_csv(d / "timeseries.csv", self.header, self.rows)
+        self.write_tables()
         output.write_json(d / "summary.json", summary)
         ts = np.array([[r[0], r[4], r[5]] for r in self.rows]) if self.rows else np.zeros((0, 3))
         paddle_figure(d / "paddle.png", self.model.wave, ts[:, 0], ts[:, 1] - self.model.tank.x_piston, ts[:, 2],

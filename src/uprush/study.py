@@ -1,0 +1,274 @@
+"""Studies: a base case and the cases to vary, and the results store they fill.
+
+A study file (TOML, validated like a case) names a base case, overrides for every
+case (``set``), overrides per dimension (``dim2``, ``dim3``: resolution and width
+differ between 2-D and 3-D runs), and the cases, as an explicit list and/or a grid
+(the Cartesian product of value lists).  Each case can carry the paper's numbers
+(``paper``) for the report to compare with::
+
+    name = "parameter"
+    kind = "parameter"
+    base = "demo"
+    [set]
+    "wave.settle_time" = 1.0
+    [dim3]
+    "particles.spacing" = 0.02
+    [[case]]
+    set = { "wave.height_ratio" = 0.1, "tank.beach_angle_deg" = 10.0 }
+    paper = { R_over_D = 0.3077 }
+
+The results store of a study directory::
+
+    DIR/study.toml             the study as run (with its dimension)
+    DIR/cases/<key>/           one run directory per case, key = hash of the resolved case
+    DIR/cases/<key>/error.json  a case that raised something other than an instability
+    DIR/table.csv, table.parquet  one row per case, rebuilt from the run directories
+
+A case is finished when its ``summary.json`` says ``completed``; a re-run of the
+study skips finished cases, re-runs failed ones and resumes interrupted ones from
+their checkpoint.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import itertools
+import json
+import re
+import tomllib
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+from typing import Any, Literal, Optional
+
+import tomli_w
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
+
+from . import case as case_mod
+from . import output, rundir
+
+STUDY_FILE = "study.toml"
+TABLE_COLUMNS = [
+    "label", "key", "status", "dim", "H_over_D", "beta_deg", "depth_m", "spacing_m", "viscosity", "n_fluid", "n_wall",
+    "R_over_D", "t_runup_s", "runup_law_R_over_D", "u_max", "t_u_max_s", "omega_max", "t_omega_max_s", "breaking",
+    "t_break_s", "steps", "sim_time_s", "wall_s", "wall_s_per_sim_s", "particle_steps_per_s", "error",
+]
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", strict=True, allow_inf_nan=False)
+
+
+class StudyCase(_Strict):
+    set: dict[str, Any] = Field(default_factory=dict, description="overrides, 'section.key' = value")
+    dim2: dict[str, Any] = Field(default_factory=dict, description="overrides for this case in 2-D")
+    dim3: dict[str, Any] = Field(default_factory=dict, description="overrides for this case in 3-D")
+    paper: dict[str, Any] = Field(default_factory=dict, description="the paper's numbers for this case")
+    label: Optional[str] = Field(None, pattern=r"^[A-Za-z0-9_.=-]+$")
+
+
+class StudySpec(_Strict):
+    name: str = Field(..., pattern=r"^[A-Za-z0-9_.-]+$")
+    kind: Literal["convergence", "parameter", "viscosity", "bp4", "custom"] = "custom"
+    description: str = ""
+    base: str = Field("demo", description="built-in case name or TOML file (relative to the study file)")
+    set: dict[str, Any] = Field(default_factory=dict)
+    dim2: dict[str, Any] = Field(default_factory=dict)
+    dim3: dict[str, Any] = Field(default_factory=dict)
+    grid: dict[str, list[Any]] = Field(default_factory=dict, description="'section.key' = [values]")
+    case: list[StudyCase] = Field(default_factory=list)
+
+
+class StudyError(ValueError):
+    """A study file that cannot run; ``problems`` has one message each."""
+
+    def __init__(self, problems: list[str]):
+        self.problems = problems
+        super().__init__("invalid study:\n" + "\n".join(f"  - {p}" for p in problems))
+
+
+@dataclass
+class PlannedCase:
+    label: str
+    case: case_mod.Case
+    paper: dict = field(default_factory=dict)
+
+    @property
+    def key(self) -> str:
+        """Hash of the full case: the same physics always lands in the same directory."""
+        text = json.dumps(self.case.model_dump(mode="json"), sort_keys=True)
+        return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def builtin_names() -> list[str]:
+    return sorted(p.name[:-5] for p in resources.files("uprush.studies").iterdir() if p.name.endswith(".toml"))
+
+
+def load(name_or_path: str | Path) -> tuple[StudySpec, Path | None]:
+    """A built-in study by name or a study file; returns the spec and the folder relative paths start from."""
+    path = Path(name_or_path)
+    if path.suffix != ".toml" and str(name_or_path) in builtin_names():
+        text, where = resources.files("uprush.studies").joinpath(f"{name_or_path}.toml").read_text(), None
+    elif path.is_file():
+        text, where = path.read_text(), path.parent
+    else:
+        raise StudyError([f"study: {name_or_path!r} is neither a file nor a built-in study ({', '.join(builtin_names())})"])
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as err:
+        raise StudyError([f"{name_or_path}: malformed TOML: {err}"]) from None
+    try:
+        return StudySpec.model_validate(data), where
+    except ValidationError as err:
+        raise StudyError([f"{'.'.join(str(p) for p in e['loc']) or 'study'}: {e['msg']}" for e in err.errors()]) from None
+
+
+def _label(settings: dict) -> str:
+    short = {"wave.height_ratio": "HD", "tank.beach_angle_deg": "beta", "tank.depth": "D",
+             "particles.spacing": "dx", "physics.viscosity": ""}
+    parts = []
+    for k, v in settings.items():
+        name = short.get(k, k.split(".")[-1])
+        parts.append(f"{name}{v:g}" if isinstance(v, float) else f"{name}{v}")
+    return re.sub(r"[^A-Za-z0-9_.=-]", "", "_".join(parts)) or "base"
+
+
+@dataclass
+class Plan:
+    """The cases of a study for one dimension, and those it cannot resolve there (label, why)."""
+
+    cases: list[PlannedCase]
+    skipped: list[tuple[str, str]]
+
+
+def plan(spec: StudySpec, dim: int = 2, where: Path | None = None) -> Plan:
+    """The study's cases for ``dim``, each validated and resolved.
+
+    Invalid fields raise ``StudyError`` (listing every problem); a case whose physics the
+    resolution cannot carry (``case.check``: e.g. a wave height under one spacing) is
+    skipped with the reason, so a study can list the paper's cases and say which it ran.
+    """
+    base_ref = spec.base
+    if where is not None and base_ref.endswith(".toml") and not Path(base_ref).is_absolute():
+        base_ref = str(where / base_ref)
+    try:
+        base = case_mod.load(base_ref)
+    except case_mod.CaseError as err:
+        raise StudyError([f"base: {p}" for p in err.problems]) from None
+    common = {**spec.set, "dim": dim, **(spec.dim2 if dim == 2 else spec.dim3)}
+    grid_keys = list(spec.grid)
+    grid = [dict(zip(grid_keys, values)) for values in itertools.product(*spec.grid.values())] or [{}]
+    entries = spec.case or [StudyCase()]
+    planned, skipped, problems = [], [], []
+    for g in grid:
+        for entry in entries:
+            varied = {**g, **entry.set}
+            label = entry.label or _label(varied)
+            settings = {**common, **varied, **(entry.dim2 if dim == 2 else entry.dim3)}
+            try:
+                c = _override(base, settings, f"{spec.name}-{label}"[:80])
+            except case_mod.CaseError as err:
+                problems += [f"case {label}: {p}" for p in err.problems]
+                continue
+            unresolved = case_mod.check(c)
+            if unresolved:
+                skipped.append((label, "; ".join(unresolved)))
+            else:
+                planned.append(PlannedCase(label, c, dict(entry.paper)))
+    labels = [p.label for p in planned] + [lab for lab, _ in skipped]
+    dupes = sorted({lab for lab in labels if labels.count(lab) > 1})
+    if dupes:
+        problems.append(f"cases with the same label: {', '.join(dupes)} (give them distinct labels)")
+    if problems:
+        raise StudyError(problems)
+    return Plan(planned, skipped)
+
+
+def _override(base: case_mod.Case, settings: dict, name: str) -> case_mod.Case:
+    data = base.model_dump(mode="json", exclude_none=True)
+    data["name"] = re.sub(r"[^A-Za-z0-9_.-]", "", name)
+    for key, value in settings.items():
+        node = data
+        *sections, last = key.split(".")
+        for s in sections:
+            node = node.setdefault(s, {})
+        node[last] = value
+    return case_mod.from_dict(data)
+
+
+# -- the results store ---------------------------------------------------------
+
+def case_dir(out: Path, p: PlannedCase) -> Path:
+    return Path(out) / "cases" / p.key
+
+
+def case_status(d: Path) -> str:
+    """'done', 'failed', 'running' (started, unfinished: resumable) or 'pending'."""
+    if (d / "error.json").exists():
+        return "failed"
+    st = rundir.status(d)
+    return {"completed": "done", "failed": "failed", None: "pending"}.get(st, "running")
+
+
+def claim(out: Path, spec: StudySpec, dim: int, where: Path | None = None):
+    """Record the study in ``out`` (refusing a directory that holds another study or dimension)."""
+    if where is not None and spec.base.endswith(".toml") and not Path(spec.base).is_absolute():
+        spec = spec.model_copy(update={"base": str((where / spec.base).resolve())})
+    out = Path(out)
+    if (out / STUDY_FILE).exists():
+        old, old_dim = read_study_file(out)
+        if old != spec or old_dim != dim:
+            raise StudyError([f"--out {out}: holds the {old_dim}-D study {old.name!r}, which differs from this "
+                              f"{dim}-D study {spec.name!r}; choose another directory"])
+        return
+    if out.exists() and any(out.iterdir()):
+        raise StudyError([f"--out {out}: is not empty and holds no uprush study; choose another directory"])
+    out.mkdir(parents=True, exist_ok=True)
+    data = spec.model_dump(mode="json", exclude_none=True)
+    data["dim"] = dim
+    output.atomic_write_text(out / STUDY_FILE, tomli_w.dumps(data))
+
+
+def read_study_file(out: Path) -> tuple[StudySpec, int]:
+    data = tomllib.loads((Path(out) / STUDY_FILE).read_text())
+    dim = data.pop("dim")
+    return StudySpec.model_validate(data), dim
+
+
+def row(p: PlannedCase, d: Path) -> dict:
+    """One table row: the varied parameters, the paper's numbers and the summary."""
+    c = p.case
+    r = {"label": p.label, "key": p.key, "status": case_status(d), "dim": c.dim, "H_over_D": c.wave.height_ratio,
+         "beta_deg": c.tank.beach_angle_deg, "depth_m": c.tank.depth, "spacing_m": c.particles.spacing,
+         "viscosity": c.physics.viscosity}
+    s = {}
+    if (d / "summary.json").exists():
+        s = json.loads((d / "summary.json").read_text())
+    for k in TABLE_COLUMNS:
+        if k not in r:
+            r[k] = s.get(k)
+    if r["status"] == "failed":
+        err = d / "error.json"
+        r["error"] = json.loads(err.read_text())["error"] if err.exists() else _reason(s)
+    for k, v in p.paper.items():
+        r[f"paper_{k}"] = v
+    return r
+
+
+def _reason(summary: dict) -> str:
+    reason = summary.get("reason") or {}
+    return f"{reason.get('quantity', '?')}: {reason.get('detail', '')}" if reason else ""
+
+
+def table(out: Path, plan_: Plan) -> list[dict]:
+    """Rebuild ``table.csv`` and ``table.parquet`` from the run directories; return the rows."""
+    rows = [row(p, case_dir(out, p)) for p in plan_.cases]
+    rows += [{"label": label, "status": "skipped", "error": why} for label, why in plan_.skipped]
+    import pandas as pd
+
+    df = pd.DataFrame(rows)
+    output.atomic_write_text(Path(out) / "table.csv", df.to_csv(index=False))
+    tmp = Path(out) / ".table.parquet.tmp"
+    df.to_parquet(tmp, index=False)
+    tmp.replace(Path(out) / "table.parquet")
+    return rows

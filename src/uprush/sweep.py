@@ -1,0 +1,223 @@
+"""Running a study's cases on dask.distributed: a local cluster by default, an existing
+scheduler (``scheduler``), or a batch system through dask-jobqueue (``cluster = "slurm" | "pbs"``).
+
+Each case is one task, ``run_case``, that a worker runs in the case's own directory
+of the results store (see ``study``): it writes the case's files atomically and,
+if the case was started before (a killed worker, an interrupted study), resumes it
+from its checkpoint.  A case that raises is recorded as failed, with its message, and
+does not stop the study.  If a worker dies mid-case, the scheduler gives the task to
+another worker (dask's ``allowed-failures``), which resumes it.
+
+Workers run one case at a time, each with ``threads`` numba threads: on a local
+cluster ``workers x threads <= cores``.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import os
+import time
+import traceback
+from dataclasses import dataclass
+from pathlib import Path
+
+from . import checkpoint, output, rundir
+from . import study as study_mod
+
+#: what a worker reports back (the full summary is in the case directory)
+RESULT_KEYS = ("status", "R_over_D", "breaking", "steps", "wall_s", "error")
+
+
+def run_case(case_toml: str, directory: str, threads: int, checkpoint_every: str = "2min") -> dict:
+    """Run (or resume) one case in ``directory``; never raises for a failing case."""
+    import numba
+
+    from . import case as case_mod
+    from .model import Model
+    from .simulation import InstabilityError, Simulation
+
+    d = Path(directory)
+    numba.set_num_threads(max(1, min(threads, numba.config.NUMBA_NUM_THREADS)))
+    every = checkpoint.Every.parse(checkpoint_every)
+    try:
+        if (d / checkpoint.FILENAME).exists() and study_mod.case_status(d) == "running":
+            sim = Simulation.resume(d, Model, checkpoint_every=every)
+        else:
+            d.mkdir(parents=True, exist_ok=True)
+            rundir.clear(d)
+            (d / "error.json").unlink(missing_ok=True)
+            c = case_mod.from_toml(case_toml)
+            output.atomic_write_text(d / rundir.CASE_FILE, case_toml)
+            sim = Simulation(Model(c), out_dir=d, checkpoint_every=every)
+        sim.callbacks.append(_ProgressLog(d.name, sim.model.case.name, sim.model.resolved.end_time))
+        s = sim.run()
+    except InstabilityError as err:  # summary.json already says failed, and why
+        return {"status": "failed", "error": str(err)}
+    except Exception as err:  # noqa: BLE001 - any failure of one case is recorded, the study goes on
+        msg = f"{type(err).__name__}: {err}"
+        output.write_json(d / "error.json", {"status": "failed", "error": msg, "traceback": traceback.format_exc()})
+        return {"status": "failed", "error": msg}
+    return {k: s.get(k) for k in RESULT_KEYS}
+
+
+class _ProgressLog:
+    """Per-case progress in the worker's log (and so in the terminal of a local cluster): every 10 %."""
+
+    def __init__(self, key, name, end):
+        self.log = logging.getLogger("uprush.case")
+        self.key, self.name, self.end = key, name, end
+        self.next = 0.1
+        self.start = time.perf_counter()
+
+    def __call__(self, sim):
+        frac = sim.model.t / self.end
+        if frac >= self.next:
+            self.next = math.floor(frac * 10 + 1e-9) / 10 + 0.1
+            self.log.warning("case %s [%s]: t = %.3f / %.3f s (%.0f %%), %.0f s wall", self.name, self.key,
+                             sim.model.t, self.end, 100 * frac, time.perf_counter() - self.start)
+
+
+@dataclass
+class ClusterOptions:
+    """Where the cases run.  Local: ``workers`` processes (default: cores // threads)."""
+
+    scheduler: str | None = None  # address of a running dask scheduler
+    cluster: str | None = None  # "slurm" or "pbs" (dask-jobqueue)
+    workers: int | None = None  # local workers, or batch jobs
+    threads: int = 1  # numba threads per case
+    queue: str | None = None
+    walltime: str = "04:00:00"
+    cores: int | None = None  # cores per batch job (default: threads)
+    memory: str = "8GB"  # memory per batch job
+    account: str | None = None
+
+
+def local_workers(opts: ClusterOptions) -> int:
+    cores = os.cpu_count() or 1
+    return opts.workers or max(1, cores // max(1, opts.threads))
+
+
+def jobqueue_cluster(opts: ClusterOptions):
+    """A dask-jobqueue cluster: one single-process worker per job, running one case at a time."""
+    try:
+        import dask_jobqueue
+    except ImportError:
+        raise RuntimeError("--cluster needs dask-jobqueue: pip install 'uprush[cluster]'") from None
+    cls = {"slurm": dask_jobqueue.SLURMCluster, "pbs": dask_jobqueue.PBSCluster}[opts.cluster]
+    cores = opts.cores or opts.threads
+    return cls(
+        cores=cores, processes=1, memory=opts.memory, queue=opts.queue, walltime=opts.walltime, account=opts.account,
+        job_script_prologue=[f"export NUMBA_NUM_THREADS={cores}", "export OMP_NUM_THREADS=1"],
+    )
+
+
+def client_for(opts: ClusterOptions, log=print):
+    """A dask ``Client`` for the options, and what it is, in words."""
+    from dask.distributed import Client, LocalCluster
+
+    if opts.scheduler:
+        return Client(opts.scheduler), f"scheduler {opts.scheduler}, {opts.threads} numba thread(s) per case"
+    if opts.cluster:
+        cluster = jobqueue_cluster(opts)
+        jobs = opts.workers or 1
+        cluster.scale(jobs=jobs)
+        return Client(cluster), f"{opts.cluster} cluster, {jobs} job(s), {opts.threads} numba thread(s) per case"
+    n = local_workers(opts)
+    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0")
+    cores = os.cpu_count() or 1
+    return Client(cluster), (f"local cluster: {n} worker(s) x {opts.threads} numba thread(s) = {n * opts.threads} "
+                             f"of {cores} cores")
+
+
+def run(out: Path, plan: study_mod.Plan, opts: ClusterOptions, checkpoint_every: str = "2min", progress=True,
+        log=print):
+    """Run every unfinished case of ``plan`` into the store at ``out``; return the table rows."""
+    from dask.distributed import as_completed
+
+    out = Path(out)
+    planned = plan.cases
+    for label, why in plan.skipped:
+        log(f"  skipped {label}: {why}")
+    todo = [p for p in planned if study_mod.case_status(study_mod.case_dir(out, p)) != "done"]
+    log(f"study: {len(planned)} case(s), {len(planned) - len(todo)} done already, {len(todo)} to run")
+    if todo:
+        client, what = client_for(opts, log)
+        log(f"  running on {what}; dashboard: {client.dashboard_link or 'off'}")
+        try:
+            futures = {
+                client.submit(run_case, p.case.to_toml(), str(study_mod.case_dir(out, p)), opts.threads,
+                              checkpoint_every, key=f"case-{p.label}-{p.key}", pure=False): p
+                for p in todo
+            }
+            bar = _Bar(len(todo)) if progress else None
+            start = time.perf_counter()
+            for i, fut in enumerate(as_completed(futures), 1):
+                p = futures[fut]
+                try:
+                    res = fut.result()
+                except Exception as err:  # noqa: BLE001 - e.g. the worker died more than allowed-failures times
+                    res = {"status": "failed", "error": f"{type(err).__name__}: {err}"}
+                    output.write_json(study_mod.case_dir(out, p) / "error.json", res)
+                msg = (f"R/D = {res['R_over_D']:.4f}, breaking {res['breaking']}" if res["status"] == "completed"
+                       else f"FAILED: {res.get('error')}")
+                log(f"  [{i}/{len(todo)}] {p.label}: {msg}  ({time.perf_counter() - start:.0f} s)")
+                if bar:
+                    bar.advance()
+            if bar:
+                bar.close()
+        finally:
+            cluster = client.cluster
+            client.close()
+            if cluster is not None:
+                cluster.close()
+    return study_mod.table(out, plan)
+
+
+class _Bar:
+    """One rich bar for the study: cases done and ETA."""
+
+    def __init__(self, total):
+        from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+
+        self.p = Progress(TextColumn("[bold]study"), BarColumn(), MofNCompleteColumn(), TimeRemainingColumn())
+        self.p.start()
+        self.task = self.p.add_task("study", total=total)
+
+    def advance(self):
+        self.p.advance(self.task)
+
+    def close(self):
+        self.p.stop()
+
+
+def status_lines(out: Path) -> list[str]:
+    """done / running / failed / pending of every case in a study directory, failures with their error."""
+    spec, dim = study_mod.read_study_file(out)
+    plan = study_mod.plan(spec, dim, where=Path(out))
+    planned = plan.cases
+    rows = [study_mod.row(p, study_mod.case_dir(out, p)) for p in planned]
+    counts = {s: sum(r["status"] == s for r in rows) for s in ("done", "running", "failed", "pending")}
+    lines = [f"study {spec.name} ({dim}-D) in {out}: " + ", ".join(f"{n} {s}" for s, n in counts.items())]
+    for r in rows:
+        extra = ""
+        if r["status"] == "done":
+            extra = f"R/D = {r['R_over_D']:.4f}, breaking {r['breaking']}, {r['wall_s']:.0f} s"
+        elif r["status"] == "failed":
+            extra = str(r["error"])
+        elif r["status"] == "running":
+            extra = _checkpoint_time(study_mod.case_dir(out, next(q for q in planned if q.key == r["key"])))
+        lines.append(f"  {r['status']:8s} {r['label']:28s} {extra}")
+    lines += [f"  skipped  {label:28s} {why}" for label, why in plan.skipped]
+    return lines
+
+
+def _checkpoint_time(d: Path) -> str:
+    try:
+        import h5py
+
+        with h5py.File(d / checkpoint.FILENAME, "r") as f:
+            t = float(f["model"].attrs["t"])
+        return f"checkpoint at t = {t:.3f} s"
+    except (OSError, KeyError):
+        return "started, no checkpoint yet"

@@ -215,6 +215,25 @@ def study(
 
 
 @app.command()
+def report(
+    directory: Path = typer.Argument(..., help="a study directory, or a folder of study directories"),
+    validation: Optional[Path] = typer.Option(None, "--validation", help="laboratory data folder [default: "
+                                              "$UPRUSH_VALIDATION, else the nearest shared/validation]"),
+):
+    """Write DIRECTORY/report/report.md with the paper's tables and figures beside the results."""
+    from . import report as report_mod
+
+    with _errors():
+        if not directory.is_dir():
+            _fail(2, f"{directory}: not a directory")
+        try:
+            path = report_mod.build(directory, validation)
+        except FileNotFoundError as err:
+            _fail(2, str(err))
+        typer.echo(f"report: {path}")
+
+
+@app.command()
 def studies():
     """List the built-in studies."""
     from . import study as study_mod

@@ -104,11 +104,14 @@ def jobqueue_cluster(opts: ClusterOptions):
         import dask_jobqueue
     except ImportError:
         raise RuntimeError("--cluster needs dask-jobqueue: pip install 'uprush[cluster]'") from None
-    cls = {"slurm": dask_jobqueue.SLURMCluster, "pbs": dask_jobqueue.PBSCluster}[opts.cluster]
     cores = opts.cores or opts.threads
+    # one dask thread per worker (one case at a time), but the job books all the cores for numba
+    booking = ({"job_cpu": cores} if opts.cluster == "slurm"
+               else {"resource_spec": f"select=1:ncpus={cores}:mem={opts.memory}"})
+    cls = {"slurm": dask_jobqueue.SLURMCluster, "pbs": dask_jobqueue.PBSCluster}[opts.cluster]
     return cls(
-        cores=cores, processes=1, memory=opts.memory, queue=opts.queue, walltime=opts.walltime, account=opts.account,
-        job_script_prologue=[f"export NUMBA_NUM_THREADS={cores}", "export OMP_NUM_THREADS=1"],
+        cores=1, processes=1, memory=opts.memory, queue=opts.queue, walltime=opts.walltime, account=opts.account,
+        job_script_prologue=[f"export NUMBA_NUM_THREADS={cores}", "export OMP_NUM_THREADS=1"], **booking,
     )
 
 

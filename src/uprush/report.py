@@ -1,0 +1,415 @@
+"""``uprush report DIR``: a study directory (or a folder of them) into a Markdown report with PNG figures.
+
+Per study kind (see ``study``):
+
+* ``convergence`` — Table 1 beside the paper: particles, wall time per simulated
+  second, R/D, error against the finest and the next finer level;
+* ``parameter`` — Table 2 beside the paper with the relative difference; Fig. 3
+  (R/D vs H/D per slope with the run-up law, Eq. 18); Fig. 4 (log-log, breaking and
+  non-breaking, Eqs. 18, 21, 22 and a fit R/D = a (H/D)^b to the runs that break
+  during run-up); the regime of every case on an H/D vs cot(beta) map with Eqs. 19-20;
+  Fig. 5 (particles of a breaking wave at the paper's t* = (t - t_paddle) sqrt(g/H));
+* ``viscosity`` — Table 3 beside the paper, and whether u_max came in the backwash;
+* ``bp4`` — run-up vs the laboratory data and free-surface profiles vs the lab at
+  each t*, with the RMS error.
+
+Every figure title says 2-D or 3-D.  Fig. 2 (paddle) is taken from a finished case.
+"""
+
+from __future__ import annotations
+
+import datetime
+import io
+import json
+import math
+import shutil
+import subprocess
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from . import __version__, output, validation  # noqa: E402
+from . import study as study_mod  # noqa: E402
+from .breaking import runup_breaking_limit, washback_limit  # noqa: E402
+from .tank import runup_law  # noqa: E402
+
+DPI = 80
+FIG5_T_STAR = [18.161, 19.047, 19.932, 20.818, 27.905, 28.791, 29.677, 30.653, 31.499, 32.335]
+
+
+def discover(d: Path) -> list[Path]:
+    """Study directories at ``d`` or one level below."""
+    d = Path(d)
+    if (d / study_mod.STUDY_FILE).exists():
+        return [d]
+    return sorted(p.parent for p in d.glob(f"*/{study_mod.STUDY_FILE}"))
+
+
+def _md_table(header, rows) -> str:
+    def fmt(v):
+        if v is None or (isinstance(v, float) and not math.isfinite(v)):
+            return "–"
+        if isinstance(v, float):
+            return f"{v:.4g}"
+        return str(v)
+
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(fmt(v) for v in r) + " |" for r in rows]
+    return "\n".join(lines)
+
+
+def _rel(a, b):
+    """100 (a - b) / b, or None."""
+    if a is None or b is None or not b:
+        return None
+    return 100.0 * (a - b) / b
+
+
+def _save(fig, path: Path):
+    buf = io.BytesIO()
+    fig.tight_layout()
+    fig.savefig(buf, format="png", dpi=DPI)
+    plt.close(fig)
+    output.atomic_write_bytes(path, buf.getvalue())
+    return path.name
+
+
+class _Study:
+    """One study directory: spec, dimension, plan and table rows."""
+
+    def __init__(self, d: Path):
+        self.dir = d
+        self.spec, self.dim = study_mod.read_study_file(d)
+        self.plan = study_mod.plan(self.spec, self.dim, where=d)
+        self.rows = [study_mod.row(p, study_mod.case_dir(d, p)) for p in self.plan.cases]
+        self.done = [r for r in self.rows if r["status"] == "done"]
+        self.tag = f"{self.dim}-D"
+
+    def case_of(self, r) -> study_mod.PlannedCase:
+        return next(p for p in self.plan.cases if p.key == r["key"])
+
+    def status_line(self) -> str:
+        n = {s: sum(r["status"] == s for r in self.rows) for s in ("done", "failed", "running", "pending")}
+        return (f"{len(self.rows)} cases: {n['done']} done, {n['failed']} failed, {n['running']} unfinished, "
+                f"{n['pending']} not run; {len(self.plan.skipped)} skipped as unresolved")
+
+
+def _regime_ok(r):
+    return r["breaking"] in ("none", "washback")
+
+
+# -- convergence -------------------------------------------------------------
+
+def convergence(s: _Study, out: Path, vfolder) -> str:
+    rows = sorted(s.done, key=lambda r: -r["spacing_m"])
+    md = [f"## Convergence (Table 1), {s.tag}", "", s.status_line(), ""]
+    if not rows:
+        return "\n".join(md + ["No finished cases."])
+    finest = rows[-1]["R_over_D"]
+    table = []
+    for i, r in enumerate(rows):
+        nxt = rows[i + 1]["R_over_D"] if i + 1 < len(rows) else None
+        table.append([
+            r["spacing_m"], r["n_fluid"] + r["n_wall"], r.get("paper_n_particles"), r["wall_s_per_sim_s"],
+            r.get("paper_wall_s_per_sim_s"), r["R_over_D"], r.get("paper_R_over_D"),
+            abs(_rel(r["R_over_D"], finest)) if r is not rows[-1] else None,
+            abs(_rel(r["R_over_D"], nxt)) if nxt else None,
+        ])
+    md.append(_md_table(["Δ (m)", "particles", "paper", "wall s / sim s", "paper (GPU)", "R/D", "paper R/D",
+                         "error vs finest %", "error vs next finer %"], table))
+    if len(rows) >= 2:
+        change = abs(_rel(rows[-2]["R_over_D"], rows[-1]["R_over_D"]))
+        md += ["", f"R/D changes by **{change:.2f} %** between the two finest levels (Δ = {rows[-2]['spacing_m']:g} "
+               f"and {rows[-1]['spacing_m']:g} m; acceptance < 3 %). Wall time is this run's machine, the paper's a "
+               "Tesla M2075 GPU; particle counts include wall particles."]
+    fig, ax = plt.subplots(figsize=(5, 3.5))
+    ax.plot([r["spacing_m"] for r in rows], [r["R_over_D"] for r in rows], "o-", label=f"uprush {s.tag}")
+    pr = [(r["spacing_m"], r.get("paper_R_over_D")) for r in rows if r.get("paper_R_over_D")]
+    if pr:
+        ax.plot(*zip(*pr), "s--", mfc="none", label="Shadloo et al. (3-D)")
+    ax.set_xlabel("particle spacing Δ (m)")
+    ax.set_ylabel("R/D")
+    ax.invert_xaxis()
+    ax.legend()
+    ax.set_title(f"Convergence, β = 20°, H/D = 0.1 ({s.tag})", fontsize=10)
+    md += ["", f"![convergence]({_save(fig, out / f'table1_convergence_{s.dim}d.png')})"]
+    return "\n".join(md)
+
+
+# -- parameter ---------------------------------------------------------------
+
+def parameter(s: _Study, out: Path, vfolder) -> str:
+    md = [f"## Parameter study (Table 2, Figs 3-5), {s.tag}", "", s.status_line(), ""]
+    t2 = [r for r in s.rows if r.get("paper_R_over_D") is not None]
+    table, diffs = [], []
+    for r in t2:
+        h_dx = r["H_over_D"] * r["depth_m"] / r["spacing_m"]
+        d = _rel(r["R_over_D"], r["paper_R_over_D"]) if r["status"] == "done" else None
+        if d is not None and h_dx >= 4 - 1e-9 and _regime_ok(r):
+            diffs.append(abs(d))
+        table.append([r["H_over_D"], r["beta_deg"], r["depth_m"], r["spacing_m"], h_dx, r["R_over_D"],
+                      r["paper_R_over_D"], d, runup_law(r["H_over_D"], r["beta_deg"]), r["breaking"], r["status"]])
+    md.append(_md_table(["H/D", "β (°)", "D (m)", "Δ (m)", "H/Δ", "R/D", "paper R/D", "diff %", "law (Eq. 18)",
+                         "breaking", "status"], table))
+    if diffs:
+        md += ["", f"Non-breaking cases with H ≥ 4Δ: **{len(diffs)}**, mean |diff| **{np.mean(diffs):.1f} %**, "
+               f"max {np.max(diffs):.1f} %, {sum(d <= 20 for d in diffs)} within 20 % of Table 2."]
+    if s.plan.skipped:
+        md += ["", "Skipped (not resolvable at this spacing):", ""]
+        md += [f"* `{label}`: {why}" for label, why in s.plan.skipped]
+    md += ["", _breaking_section(s, out)]
+    if s.done:
+        md += ["", f"![fig3]({_fig3(s, out)})", "", f"![fig4]({_fig4(s, out, md)})", "",
+               f"![regimes]({_regime_map(s, out)})"]
+    fig5 = _fig5(s, out)
+    if fig5:
+        md += ["", fig5]
+    return "\n".join(md)
+
+
+def _fig3(s, out):
+    fig, ax = plt.subplots(figsize=(6, 4))
+    betas = sorted({r["beta_deg"] for r in s.done})
+    colors = plt.cm.viridis(np.linspace(0, 0.9, len(betas)))
+    hd = np.linspace(0.01, 0.75, 100)
+    for b, c in zip(betas, colors):
+        rr = [r for r in s.done if r["beta_deg"] == b]
+        ax.plot([r["H_over_D"] for r in rr], [r["R_over_D"] for r in rr], "o", color=c, label=f"β = {b:g}°")
+        pp = [(r["H_over_D"], r["paper_R_over_D"]) for r in s.rows if r["beta_deg"] == b and r.get("paper_R_over_D")]
+        if pp:
+            ax.plot(*zip(*pp), "s", mfc="none", color=c)
+        ax.plot(hd, runup_law(hd, b), "-", color=c, lw=0.8)
+    ax.set_xlabel("H/D")
+    ax.set_ylabel("R/D")
+    ax.set_ylim(0, None)
+    ax.legend(fontsize=7, title="filled: uprush, open: paper; lines: Eq. 18", title_fontsize=7)
+    ax.set_title(f"Fig. 3: run-up vs wave height ({s.tag})", fontsize=10)
+    return _save(fig, out / f"fig3_runup_{s.dim}d.png")
+
+
+def _fig4(s, out, md):
+    fig, ax = plt.subplots(figsize=(6, 4))
+    nb = [r for r in s.done if _regime_ok(r)]
+    br = [r for r in s.done if r["breaking"] == "runup"]
+    ax.loglog([r["H_over_D"] for r in nb], [r["R_over_D"] for r in nb], "o", label="non-breaking in run-up")
+    ax.loglog([r["H_over_D"] for r in br], [r["R_over_D"] for r in br], "^", label="breaking in run-up")
+    hd = np.logspace(-2, 0, 50)
+    ax.loglog(hd, runup_law(hd, 20.0), "k-", lw=0.8, label="Eq. 18 (β = 20°)")
+    ax.loglog(hd, 1.109 * hd**0.583, "k--", lw=0.8, label="Eq. 21 (lab)")
+    ax.loglog(hd, 3.149 * hd**0.51, "k:", lw=0.8, label="Eq. 22 (paper SPS)")
+    if len(br) >= 2:
+        b, loga = np.polyfit(np.log([r["H_over_D"] for r in br]), np.log([r["R_over_D"] for r in br]), 1)
+        ax.loglog(hd, math.exp(loga) * hd**b, "r-", lw=1, label=f"fit: {math.exp(loga):.3f} (H/D)^{b:.3f}")
+        md.append(f"Fit to the {len(br)} runs breaking during run-up: **R/D = {math.exp(loga):.3f} (H/D)^{b:.3f}** "
+                  "(paper, Eq. 22: 3.149 (H/D)^0.51).")
+    else:
+        md.append(f"Only {len(br)} run(s) broke during run-up: too few for the Eq. 22 fit.")
+    ax.set_xlabel("H/D")
+    ax.set_ylabel("R/D")
+    ax.legend(fontsize=7)
+    ax.set_title(f"Fig. 4: breaking and non-breaking run-up ({s.tag})", fontsize=10)
+    return _save(fig, out / f"fig4_loglog_{s.dim}d.png")
+
+
+def _regime_map(s, out):
+    fig, ax = plt.subplots(figsize=(6, 4))
+    marks = {"none": ("o", "non-breaking"), "washback": ("s", "breaks in washback"), "runup": ("^", "breaks in run-up")}
+    for regime, (m, label) in marks.items():
+        rr = [r for r in s.done if r["breaking"] == regime]
+        ax.plot([1 / math.tan(math.radians(r["beta_deg"])) for r in rr], [r["H_over_D"] for r in rr], m, label=label)
+    cot = np.linspace(1.2, 20, 200)
+    beta = np.degrees(np.arctan(1 / cot))
+    ax.plot(cot, washback_limit(beta), "k--", lw=0.8, label="0.479 cot^(-10/9)")
+    ax.plot(cot, runup_breaking_limit(beta), "k-", lw=0.8, label="0.8183 cot^(-10/9)")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("cot β")
+    ax.set_ylabel("H/D")
+    ax.legend(fontsize=7)
+    ax.set_title(f"Breaking regime of every case ({s.tag})", fontsize=10)
+    return _save(fig, out / f"regimes_{s.dim}d.png")
+
+
+def _breaking_section(s, out) -> str:
+    lines = ["Breaking thresholds found (smallest H/D that broke, per slope; criterion: overturning surface, "
+             "see `uprush.breaking`):", ""]
+    rows = []
+    for b in sorted({r["beta_deg"] for r in s.done}):
+        rr = sorted((r for r in s.done if r["beta_deg"] == b), key=lambda r: r["H_over_D"])
+        wash = [r["H_over_D"] for r in rr if r["breaking"] in ("washback", "runup")]
+        run = [r["H_over_D"] for r in rr if r["breaking"] == "runup"]
+        rows.append([b, max([r["H_over_D"] for r in rr if r["breaking"] == "none"], default=None),
+                     min(wash, default=None), min(run, default=None), washback_limit(b), runup_breaking_limit(b)])
+    lines.append(_md_table(["β (°)", "largest non-breaking H/D", "first breaking H/D", "first run-up breaking H/D",
+                            "Eq. 0.479 cot^-10/9", "Eq. 0.8183 cot^-10/9"], rows))
+    lines += ["", "The paper found breaking in washback from H/D > 0.2 and during run-up from H/D > 0.6."]
+    return "\n".join(lines)
+
+
+def _fig5(s, out) -> str | None:
+    """Particles of the breaking case closest to the paper's Fig. 5 (H/D = 0.65, beta = 20 deg)."""
+    cands = [r for r in s.done if r["breaking"] == "runup"]
+    if not cands:
+        return None
+    r = min(cands, key=lambda r: abs(r["H_over_D"] - 0.65) + abs(r["beta_deg"] - 20) / 100)
+    d = study_mod.case_dir(s.dir, s.case_of(r))
+    pvd = d / "particles.pvd"
+    if not pvd.exists():
+        return None
+    import re
+
+    import meshio
+
+    entries = [(float(t), f) for t, f in re.findall(r'timestep="([^"]+)"[^>]*file="([^"]+)"', pvd.read_text())]
+    summ = json.loads((d / "summary.json").read_text())
+    H = summ["resolved"]["H"]
+    t0 = summ["resolved"]["paddle_start"]
+    scale = math.sqrt(9.81 / H)
+    fig, axes = plt.subplots(5, 2, figsize=(8, 9), sharex=True, sharey=True)
+    for ax, ts in zip(axes.T.ravel(), FIG5_T_STAR):
+        t, f = min(entries, key=lambda e: abs((e[0] - t0) * scale - ts))
+        mesh = meshio.read(d / f)
+        p = mesh.points
+        sc = ax.scatter(p[:, 0], p[:, 2], c=mesh.point_data["speed"], s=1, cmap="jet", vmin=0, vmax=3)
+        ax.set_title(f"t* = {(t - t0) * scale:.2f} (paper {ts})", fontsize=8)
+        ax.set_aspect("equal")
+    x_r = r["t_runup_s"]
+    axes[0, 0].set_xlim(summ["tank"]["x_toe"] - 1.0, summ["tank"]["x_shore"] + 1.5 if x_r else None)
+    fig.colorbar(sc, ax=axes, shrink=0.5, label="speed (m/s)")
+    fig.suptitle(f"Fig. 5: {r['label']} ({s.tag}), run-up (left) and washback (right); t* = (t - t_paddle) sqrt(g/H)",
+                 fontsize=9)
+    name = f"fig5_breaking_{s.dim}d.png"
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=DPI)
+    plt.close(fig)
+    output.atomic_write_bytes(out / name, buf.getvalue())
+    return (f"Fig. 5 from case `{r['label']}` (snapshots every {s.case_of(r).case.output.snapshot_interval:g} s, "
+            f"the nearest to each of the paper's t*):\n\n![fig5]({name})")
+
+
+# -- viscosity ---------------------------------------------------------------
+
+def viscosity(s: _Study, out: Path, vfolder) -> str:
+    md = [f"## Viscosity models (Table 3), {s.tag}", "", s.status_line(), ""]
+    table = []
+    for r in sorted(s.rows, key=lambda r: (r["H_over_D"], r["viscosity"])):
+        back = (r["t_u_max_s"] > r["t_runup_s"]) if r["status"] == "done" else None
+        table.append([r["H_over_D"], r["viscosity"], r["R_over_D"], r.get("paper_R_over_D"),
+                      _rel(r["R_over_D"], r.get("paper_R_over_D")), r["u_max"], r.get("paper_u_max"), r["omega_max"],
+                      r.get("paper_omega_max"), "yes" if back else ("no" if back is not None else None),
+                      "no" if r.get("paper_u_max_in_runup") else "yes", r["status"]])
+    md.append(_md_table(["H/D", "viscosity", "R/D", "paper", "diff %", "u_max (m/s)", "paper", "ω_max (1/s)", "paper",
+                         "u_max in backwash", "paper", "status"], table))
+    md += ["", "ω_max and u_max are taken over particles with at least N neighbours (the run-up gauge's N), "
+           "so spray is excluded; the paper took ω_max over the whole domain."]
+    return "\n".join(md)
+
+
+# -- BP4 ---------------------------------------------------------------------
+
+def bp4(s: _Study, out: Path, vfolder) -> str:
+    md = [f"## Canonical beach 1:19.85 (Synolakis 1987, BP4), {s.tag}", "", s.status_line(), ""]
+    if vfolder is None:
+        return "\n".join(md + ["No validation data found (give `--validation PATH`)."])
+    lab = validation.runup(vfolder)
+    order = np.argsort(lab["H_over_d"])
+    lh, lr = lab["H_over_d"][order], lab["R_over_d"][order]
+    table = []
+    for r in sorted(s.done, key=lambda r: r["H_over_D"]):
+        near = validation.lab_runup_at(vfolder, r["H_over_D"])
+        interp = float(np.exp(np.interp(np.log(r["H_over_D"]), np.log(lh), np.log(lr))))
+        table.append([r["H_over_D"], r["H_over_D"] * r["depth_m"] / r["spacing_m"], r["R_over_D"], near, interp,
+                      _rel(r["R_over_D"], interp), r["breaking"]])
+    md.append(_md_table(["H/d", "H/Δ", "R/d model", "lab (±0.01)", "lab (interpolated)", "diff %", "breaking"], table))
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for flag, m, label in ((0, "o", "lab, non-breaking"), (1, "x", "lab, breaking")):
+        sel = lab["breaking"] == flag
+        ax.loglog(lab["H_over_d"][sel], lab["R_over_d"][sel], m, color="grey", label=label)
+    ax.loglog([r["H_over_D"] for r in s.done], [r["R_over_D"] for r in s.done], "rs", label=f"uprush {s.tag}")
+    hd = np.logspace(-2.5, 0, 50)
+    ax.loglog(hd, runup_law(hd, math.degrees(math.atan(1 / 19.85))), "k-", lw=0.8, label="Eq. 18")
+    ax.set_xlabel("H/d")
+    ax.set_ylabel("R/d")
+    ax.legend(fontsize=7)
+    ax.set_title(f"Run-up on the 1:19.85 beach ({s.tag})", fontsize=10)
+    md += ["", f"![bp4 runup]({_save(fig, out / f'bp4_runup_{s.dim}d.png')})"]
+    for r in s.done:
+        prof = study_mod.case_dir(s.dir, s.case_of(r)) / "profiles.csv"
+        labp = validation.profiles(vfolder, round(r["H_over_D"], 4))
+        if prof.exists() and labp is not None:
+            md += ["", _profiles(s, r, prof, labp, out)]
+    return "\n".join(md)
+
+
+def _profiles(s, r, prof: Path, labp, out) -> str:
+    from .profiles import rms_error
+
+    m = np.genfromtxt(prof, delimiter=",", names=True)
+    stars = sorted(set(m["t_star"]))
+    fig, axes = plt.subplots(len(stars), 1, figsize=(7, 2 * len(stars)), sharex=True)
+    axes = np.atleast_1d(axes)
+    rows = []
+    for ax, ts in zip(axes, stars):
+        mm = m[m["t_star"] == ts]
+        ll = labp["t_star"] == ts
+        err = rms_error(mm["x_over_d"], mm["eta_over_d"], labp["x_over_d"][ll], labp["eta_over_d"][ll])
+        rows.append([ts, int(ll.sum()), err])
+        ax.plot(mm["x_over_d"], mm["eta_over_d"], "r-", lw=1, label=f"uprush {s.tag}")
+        ax.plot(labp["x_over_d"][ll], labp["eta_over_d"][ll], "k.", ms=3, label="lab")
+        xb = np.linspace(-10, 25, 50)
+        ax.plot(xb, np.where(xb < 19.85, -xb / 19.85, -1.0), "-", color="0.6", lw=0.8)
+        ax.set_ylim(-0.15, 0.6)
+        ax.set_ylabel("η/d")
+        ax.set_title(f"t* = {ts:g}: RMS error {err:.4f} d", fontsize=8)
+    axes[0].legend(fontsize=7)
+    axes[-1].set_xlim(25, -10)
+    axes[-1].set_xlabel("x/d (from the initial shoreline, offshore positive)")
+    fig.suptitle(f"BP4 free surface, H/d = {r['H_over_D']:g} ({s.tag})", fontsize=10)
+    name = _save(fig, out / f"bp4_profiles_Hd{r['H_over_D']:g}_{s.dim}d.png")
+    return "\n".join([f"Free-surface profiles, H/d = {r['H_over_D']:g} (RMS of η/d at the lab points):", "",
+                      _md_table(["t*", "lab points", "RMS error (η/d)"], rows), "", f"![profiles]({name})"])
+
+
+SECTIONS = {"convergence": convergence, "parameter": parameter, "viscosity": viscosity, "bp4": bp4}
+
+
+def _commit() -> str:
+    try:
+        here = Path(__file__).resolve().parent
+        return subprocess.run(["git", "-C", str(here), "rev-parse", "--short", "HEAD"], capture_output=True,
+                              text=True, timeout=10).stdout.strip() or "unknown"
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+
+
+def build(d: Path, validation_path: str | Path | None = None) -> Path:
+    """Write ``d/report/report.md`` (and its figures); return its path."""
+    d = Path(d)
+    dirs = discover(d)
+    if not dirs:
+        raise FileNotFoundError(f"{d}: no study directory (with {study_mod.STUDY_FILE}) here or one level below")
+    vfolder = validation.find(validation_path)
+    out = d / "report"
+    out.mkdir(parents=True, exist_ok=True)
+    md = ["# uprush validation report", "",
+          f"uprush {__version__}, commit `{_commit()}`, {datetime.date.today().isoformat()}. "
+          f"Validation data: `{vfolder if vfolder else 'not found'}`.", ""]
+    paddle = None
+    for sd in dirs:
+        s = _Study(sd)
+        section = SECTIONS.get(s.spec.kind)
+        md += [section(s, out, vfolder) if section else f"## {s.spec.name} ({s.tag})\n\n{s.status_line()}", ""]
+        if paddle is None and s.done:
+            src = study_mod.case_dir(sd, s.case_of(s.done[0])) / "paddle.png"
+            if src.exists():
+                paddle = f"fig2_paddle_{s.spec.name}_{s.dim}d.png"
+                shutil.copyfile(src, out / paddle)
+                md += [f"## Paddle motion (Fig. 2)", "", f"Case `{s.done[0]['label']}` of `{s.spec.name}` ({s.tag}):",
+                       "", f"![paddle]({paddle})", ""]
+    path = out / "report.md"
+    output.atomic_write_text(path, "\n".join(md) + "\n")
+    return path

@@ -1,0 +1,62 @@
+"""Laboratory data for validation, read where it lies (never copied into the repository).
+
+Synolakis (1987), the 1:19.85 beach (NTHMP benchmark 4): maximum run-up R/d vs H/d
+(``synolakis1987_runup_cot19.85.csv``) and free-surface snapshots at t* = t sqrt(g/d)
+(``synolakis1987_profiles_Hd0.30.csv``, ``..._Hd0.0185.csv``); each file has a note
+(``.md``) on its source.  The folder is ``path`` if given, else ``$UPRUSH_VALIDATION``,
+else the first ``shared/validation`` found beside or above the working directory or
+the installed package (a source checkout next to ``shared/``).
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import numpy as np
+
+RUNUP = "synolakis1987_runup_cot19.85.csv"
+PROFILES = {0.3: "synolakis1987_profiles_Hd0.30.csv", 0.0185: "synolakis1987_profiles_Hd0.0185.csv"}
+
+
+def find(path: str | Path | None = None) -> Path | None:
+    """The validation folder, or None if there is none."""
+    if path is not None:
+        p = Path(path)
+        if not (p / RUNUP).exists():
+            raise FileNotFoundError(f"--validation {p}: no {RUNUP} there")
+        return p
+    env = os.environ.get("UPRUSH_VALIDATION")
+    if env:
+        return find(env)
+    here = Path.cwd().resolve()
+    package = Path(__file__).resolve().parent
+    for d in (here, *here.parents, *package.parents):
+        for cand in (d / "shared" / "validation", d / "validation"):
+            if (cand / RUNUP).exists():
+                return cand
+    return None
+
+
+def _read(path: Path) -> dict[str, np.ndarray]:
+    data = np.genfromtxt(path, delimiter=",", names=True, dtype=None, encoding="utf-8")
+    return {name: np.asarray(data[name]) for name in data.dtype.names}
+
+
+def runup(folder: Path) -> dict[str, np.ndarray]:
+    """Columns slope_cot, H_over_d, R_over_d, d_cm, breaking."""
+    return _read(Path(folder) / RUNUP)
+
+
+def profiles(folder: Path, H_over_d: float) -> dict[str, np.ndarray] | None:
+    """Columns t_star, x_over_d (offshore positive, from the initial shoreline), eta_over_d; None if absent."""
+    name = PROFILES.get(H_over_d)
+    path = Path(folder) / name if name else None
+    return _read(path) if path and path.exists() else None
+
+
+def lab_runup_at(folder: Path, H_over_d: float, tol: float = 0.01) -> float | None:
+    """Mean lab R/d of the experiments within ``tol`` of H/d (None if none)."""
+    d = runup(folder)
+    sel = np.abs(d["H_over_d"] - H_over_d) <= tol
+    return float(d["R_over_d"][sel].mean()) if sel.any() else None

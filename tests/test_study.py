@@ -1,0 +1,188 @@
+"""Studies on dask: the same numbers as one-by-one runs, nothing lost when a worker or the whole
+study is killed, finished cases never recomputed, a report produced, batch job scripts as submitted."""
+
+import json
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numba
+import psutil
+import pytest
+import tomli_w
+from typer.testing import CliRunner
+
+from uprush import study, sweep
+from uprush.cli import app
+
+TINY = {
+    "name": "tiny", "dim": 2,
+    "tank": {"depth": 0.2, "beach_angle_deg": 20.0},
+    "wave": {"height_ratio": 0.2, "settle_time": 0.2},
+    "particles": {"spacing": 0.02},
+    "physics": {"density_diffusion": True},
+    "time": {"end_time": 1.0},
+    "output": {"snapshot_interval": 0.5},
+}
+UPRUSH = [sys.executable, "-m", "uprush.cli"]
+
+
+def _study(tmp: Path, heights, name="tiny4", paper=None) -> Path:
+    (tmp / "tiny.toml").write_text(tomli_w.dumps(TINY))
+    spec = {"name": name, "kind": "parameter", "base": "tiny.toml",
+            "case": [{"set": {"wave.height_ratio": h}, **({"paper": {"R_over_D": paper}} if paper else {})}
+                     for h in heights]}
+    path = tmp / f"{name}.toml"
+    path.write_text(tomli_w.dumps(spec))
+    return path
+
+
+def _table(out: Path) -> dict:
+    import pandas as pd
+
+    df = pd.read_parquet(out / "table.parquet")
+    assert len(df) == len(set(df["label"])), "a case is duplicated"
+    return dict(zip(df["label"], df["R_over_D"]))
+
+
+def _run_study(path, out, *extra):
+    return subprocess.Popen(UPRUSH + ["study", str(path), "--out", str(out), "--no-progress", "--workers", "2",
+                                      "--threads", "1", "--checkpoint-every", "0.1s", *extra],
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+
+
+@pytest.fixture(scope="module")
+def four(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("study")
+    return _study(tmp, [0.2, 0.25, 0.3, 0.35])
+
+
+@pytest.fixture(scope="module")
+def one_by_one(four, tmp_path_factory):
+    """The four cases run in this process, one after the other, with one numba thread."""
+    spec, where = study.load(four)
+    plan = study.plan(spec, 2, where)
+    out = tmp_path_factory.mktemp("serial")
+    before = numba.get_num_threads()
+    try:
+        for p in plan.cases:
+            res = sweep.run_case(p.case.to_toml(), str(out / p.key), threads=1)
+            assert res["status"] == "completed", res
+    finally:
+        numba.set_num_threads(before)
+    return {p.label: json.loads((out / p.key / "summary.json").read_text())["R_over_D"] for p in plan.cases}
+
+
+@pytest.fixture(scope="module")
+def on_cluster(four, tmp_path_factory):
+    out = tmp_path_factory.mktemp("cluster") / "s"
+    proc = _run_study(four, out)
+    log, _ = proc.communicate(timeout=600)
+    assert proc.returncode == 0, log
+    return out, log
+
+
+def test_cluster_gives_the_same_table_as_one_by_one(on_cluster, one_by_one):
+    out, log = on_cluster
+    assert "local cluster: 2 worker(s) x 1 numba thread(s)" in log
+    assert _table(out) == one_by_one  # bitwise equal R/D
+    assert (out / "table.csv").read_text().count("\n") == 5
+
+
+def test_rerun_skips_finished_cases_and_status_shows_them(four, on_cluster):
+    out, _ = on_cluster
+    stamps = {p: p.stat().st_mtime_ns for p in out.glob("cases/*/summary.json")}
+    res = CliRunner().invoke(app, ["study", str(four), "--out", str(out), "--no-progress"])
+    assert res.exit_code == 0, res.output
+    assert "4 done already, 0 to run" in res.output
+    assert stamps == {p: p.stat().st_mtime_ns for p in out.glob("cases/*/summary.json")}
+    res = CliRunner().invoke(app, ["study", "--status", str(out)])
+    assert res.exit_code == 0 and "4 done, 0 running, 0 failed, 0 pending" in res.output
+
+
+def _running_cases(out: Path) -> list[Path]:
+    return [d for d in out.glob("cases/*") if (d / "checkpoint.h5").exists() and not (d / "summary.json").exists()]
+
+
+def test_killed_worker_case_is_rerun_nothing_lost(four, one_by_one, tmp_path):
+    out = tmp_path / "s"
+    proc = _run_study(four, out)
+    deadline = time.monotonic() + 300
+    while len(_running_cases(out)) < 2:  # both workers are mid-case
+        assert proc.poll() is None and time.monotonic() < deadline
+        time.sleep(0.05)
+    workers = [c for c in psutil.Process(proc.pid).children(recursive=True) if "spawn" in " ".join(c.cmdline())]
+    assert workers, "no worker processes found"
+    workers[0].send_signal(signal.SIGKILL)
+    log, _ = proc.communicate(timeout=600)
+    assert proc.returncode == 0, log
+    assert _table(out) == one_by_one  # the killed case was re-run (resumed) to the same result
+    assert all(f"] {label}: R/D" in log for label in one_by_one)
+
+
+def test_interrupted_study_keeps_finished_cases(tmp_path, one_by_one):
+    path = _study(tmp_path, [0.2, 0.25, 0.3, 0.35], name="tiny4")
+    out = tmp_path / "s"
+    proc = _run_study(path, out)
+    deadline = time.monotonic() + 300
+    while not list(out.glob("cases/*/summary.json")):
+        assert proc.poll() is None and time.monotonic() < deadline
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGINT)
+    proc.communicate(timeout=120)
+    done = {p: p.stat().st_mtime_ns for p in out.glob("cases/*/summary.json")
+            if json.loads(p.read_text())["status"] == "completed"}
+    assert done
+    proc = _run_study(path, out)
+    log, _ = proc.communicate(timeout=600)
+    assert proc.returncode == 0, log
+    assert f"{len(done)} done already" in log
+    for p, stamp in done.items():
+        assert p.stat().st_mtime_ns == stamp  # not recomputed
+    assert _table(out) == one_by_one
+
+
+def test_failing_case_is_recorded_and_does_not_stop_the_study(tmp_path):
+    path = _study(tmp_path, [0.2], name="bad")
+    spec = __import__("tomllib").loads(path.read_text())
+    spec["case"].append({"label": "blowup", "set": {"wave.height_ratio": 0.25, "time.fixed_dt": 0.003}})
+    path.write_text(tomli_w.dumps(spec))
+    out = tmp_path / "s"
+    res = CliRunner().invoke(app, ["study", str(path), "--out", str(out), "--no-progress", "--workers", "1"])
+    assert res.exit_code == 1  # the study finished, with a failure
+    status = CliRunner().invoke(app, ["study", "--status", str(out)])
+    assert "1 done" in status.output and "1 failed" in status.output and "time step" in status.output
+
+
+def test_smoke_study_report(on_cluster):
+    out, _ = on_cluster
+    res = CliRunner().invoke(app, ["report", str(out)])
+    assert res.exit_code == 0, res.output
+    md = (out / "report" / "report.md").read_text()
+    assert "Parameter study" in md and "(2-D)" in md
+    for png in ("fig3_runup_2d.png", "fig4_loglog_2d.png", "regimes_2d.png"):
+        assert (out / "report" / png).stat().st_size > 5000
+        assert png in md
+
+
+@pytest.mark.parametrize("kind, expected", [
+    ("slurm", ["#SBATCH -p short", "#SBATCH -t 01:30:00", "#SBATCH --cpus-per-task=4", "#SBATCH --mem=",
+               "NUMBA_NUM_THREADS=4", "--nthreads 1"]),
+    ("pbs", ["#PBS -q short", "walltime=01:30:00", "select=1:ncpus=4:mem=16GB", "NUMBA_NUM_THREADS=4",
+             "--nthreads 1"]),
+])
+def test_jobqueue_script(kind, expected, four):
+    res = CliRunner().invoke(app, ["study", str(four), "--cluster", kind, "--queue", "short", "--walltime",
+                                   "01:30:00", "--cores", "4", "--threads", "4", "--memory", "16GB", "--job-script"])
+    assert res.exit_code == 0, res.output
+    for text in expected:
+        assert text in res.output
+
+
+def test_bad_study_file_is_refused(tmp_path):
+    path = tmp_path / "s.toml"
+    path.write_text('name = "x"\nbase = "demo"\n[[case]]\nset = { "wave.heigth_ratio" = 0.1 }\n')
+    res = CliRunner().invoke(app, ["study", str(path), "--out", str(tmp_path / "o")])
+    assert res.exit_code == 2 and "wave.heigth_ratio" in res.output and not (tmp_path / "o").exists()

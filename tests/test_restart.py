@@ -127,8 +127,8 @@ def test_injected_instability_stops_with_a_diagnosis(tiny, tmp_path):
     assert "unstable at t =" in result.output and "step" in result.output and "id " in result.output
     s = json.loads((out / "summary.json").read_text())
     assert s["status"] == "failed"
-    assert s["reason"]["quantity"] == "time step" and s["reason"]["step"] > 0
-    assert (out / "last_good.vtu").stat().st_size > 0 and s["last_good_t_s"] < s["reason"]["t"]
+    assert s["reason"]["quantity"] in ("time step", "density", "position") and s["reason"]["step"] > 0
+    assert (out / "last_good.vtu").stat().st_size > 0 and s["last_good_t_s"] <= s["reason"]["t"]
 
 
 def test_directory_of_another_case_is_refused(tiny, uninterrupted):

@@ -35,13 +35,20 @@ def wave_run():
     return model, rows
 
 
+def _crest_time(t, eta):
+    """Passage time of the crest: the eta-weighted mean time of the samples above half the peak
+    (robust to the particle-scale noise of the highest-particle surface on a flat crest)."""
+    ok = np.isfinite(eta)
+    t, eta = t[ok], eta[ok]
+    top = eta > 0.5 * eta.max()
+    return float((t[top] * eta[top]).sum() / eta[top].sum())
+
+
 def test_celerity(wave_run):
     """Crest travels between x = 4D and 8D at sqrt(g (D + H)) within 5 %."""
     model, rows = wave_run
     t = rows[:, 0]
-    t4 = t[np.nanargmax(rows[:, -3])]
-    t8 = t[np.nanargmax(rows[:, -1])]
-    c = 4 * D / (t8 - t4)
+    c = 4 * D / (_crest_time(t, rows[:, -1]) - _crest_time(t, rows[:, -3]))
     assert c == pytest.approx(np.sqrt(9.81 * D * (1 + H_OVER_D)), rel=0.05)
 
 

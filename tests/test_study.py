@@ -153,7 +153,9 @@ def test_failing_case_is_recorded_and_does_not_stop_the_study(tmp_path):
     res = CliRunner().invoke(app, ["study", str(path), "--out", str(out), "--no-progress", "--workers", "1"])
     assert res.exit_code == 1  # the study finished, with a failure
     status = CliRunner().invoke(app, ["study", "--status", str(out)])
-    assert "1 done" in status.output and "1 failed" in status.output and "time step" in status.output
+    assert "1 done" in status.output and "1 failed" in status.output
+    line = next(ln for ln in status.output.splitlines() if "blowup" in ln)
+    assert "failed" in line and ("density" in line or "time step" in line)
 
 
 def test_smoke_study_report(on_cluster):

@@ -16,8 +16,14 @@ gravity and the one-sided pressure force of the water above it (about g D / dx),
 
     K = (g - a_p,z) / sum_k [ (dx/2) W_b(r_k) / (beta^(d-1) r_k^2) ]
 
-over the wall particles k under it (``hydrostatic_k``).  A stronger K pushes
-the fluid off the walls at start and sets the whole tank sloshing.
+over the wall particles k under it (``hydrostatic_k``).  The case multiplies it
+by ``physics.wall_k_factor`` (default 2): the normal force of a line of wall
+particles saturates as a fluid particle approaches it (sum_k z/r_k^2 -> pi/ds for
+z -> 0), so with the bare hydrostatic K the strongest push a wall can give is
+barely more than the hydrostatic load, and the start-up transient at the
+sawtooth steps where lattice rows end on a mild beach drove particles through it
+(the 1:19.85 beach at d/dx = 20-30, and the D/dx = 20 beach toe).  Twice the
+hydrostatic K holds them; the bottom layer then settles slightly above dx/2.
 No-slip comes from the viscous term evaluated with the wall velocity.
 """
 

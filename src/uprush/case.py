@@ -63,7 +63,9 @@ class PhysicsSpec(_Section):
     c0: Optional[float] = Field(None, gt=0.0, description="sound speed (m/s); default c0_factor x u_ref")
     c0_factor: float = Field(10.0, ge=3.0, le=100.0, description="c0 / largest expected speed")
     wall_spacing_ratio: float = Field(2.0, ge=1.0, le=4.0, description="dx / wall-particle spacing")
-    wall_k_factor: float = Field(1.0, gt=0.0, le=100.0, description="Monaghan-Kajtar K / its hydrostatic value")
+    wall_k_factor: float = Field(
+        2.0, gt=0.0, le=100.0, description="Monaghan-Kajtar K / its hydrostatic value (margin for transients)"
+    )
 
 
 class TimeSpec(_Section):

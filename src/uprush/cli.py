@@ -207,7 +207,10 @@ def study(
         out = out or Path("runs") / f"{spec.name}-{dim}d"
         study_mod.claim(out, spec, dim, where)
         typer.echo(f"uprush study {spec.name} ({dim}-D) into {out}")
-        rows = sweep.run(out, plan, opts, checkpoint_every=checkpoint_every, progress=progress, log=typer.echo)
+        try:
+            rows = sweep.run(out, plan, opts, checkpoint_every=checkpoint_every, progress=progress, log=typer.echo)
+        except KeyboardInterrupt:
+            raise typer.Exit(130) from None
         failed = [r for r in rows if r["status"] == "failed"]
         typer.echo(f"  table: {out / 'table.csv'} ({len(rows)} rows, {len(failed)} failed)")
         if failed:

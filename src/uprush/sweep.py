@@ -147,6 +147,7 @@ def run(out: Path, plan: study_mod.Plan, opts: ClusterOptions, checkpoint_every:
     if todo:
         client, what = client_for(opts, log)
         log(f"  running on {what}; dashboard: {client.dashboard_link or 'off'}")
+        client.run(_ignore_sigint)  # Ctrl-C stops the study here, not the cases mid-write on the workers
         try:
             futures = {
                 client.submit(run_case, p.case.to_toml(), str(study_mod.case_dir(out, p)), opts.threads,
@@ -169,12 +170,23 @@ def run(out: Path, plan: study_mod.Plan, opts: ClusterOptions, checkpoint_every:
                     bar.advance()
             if bar:
                 bar.close()
+        except KeyboardInterrupt:
+            left = sum(study_mod.case_status(study_mod.case_dir(out, p)) != "done" for p in planned)
+            log(f"  interrupted: {left} case(s) unfinished; run the same command again to continue "
+                "(started cases resume from their checkpoints)")
+            raise
         finally:
             cluster = client.cluster
             client.close()
             if cluster is not None:
                 cluster.close()
     return study_mod.table(out, plan)
+
+
+def _ignore_sigint():
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
 class _Bar:

@@ -1,0 +1,45 @@
+"""Free-surface profiles and the BP4 time origin, against exact answers."""
+
+import math
+
+import numpy as np
+import pytest
+
+from uprush import case, profiles
+from uprush.model import Model
+
+
+@pytest.fixture(scope="module")
+def bp4():
+    return Model(case.load("bp4"))
+
+
+def test_still_water_profile_is_flat(bp4):
+    """The initial lattice's surface is the still-water level: eta = 0 over the constant depth."""
+    m = bp4
+    x, eta = profiles.surface_profile(m.pos, np.full(m.n_fluid, 99), 3, m.case.particles.spacing, m.tank.D,
+                                      m.tank.x_end)
+    flat = (x > m.tank.x_piston + 0.05) & (x < m.tank.x_toe)
+    assert np.nanmax(np.abs(eta[flat])) < 1e-9
+
+
+def test_lab_coordinates(bp4):
+    """x/d is measured offshore from the initial shoreline; the toe is at x/d = cot(beta) = 19.85."""
+    xd, _ = profiles.to_lab([bp4.tank.x_toe, bp4.tank.x_shore], [0.0, 0.0], bp4.tank)
+    assert xd == pytest.approx([19.85, 0.0], abs=5e-3)  # the case gives beta to 5 digits: cot = 19.847
+
+
+def test_time_origin_puts_the_crest_L_seaward_of_the_toe(bp4):
+    """At the lab's t = 0 the crest (moving at C from the paddle's mid-stroke at t_mid) is L off the toe."""
+    w, tank = bp4.wave, bp4.tank
+    t0 = profiles.time_origin(w, tank)
+    crest = tank.x_piston + 0.5 * w.stroke + w.celerity * (t0 - w.t_mid)
+    assert tank.x_toe - crest == pytest.approx(math.acosh(math.sqrt(20)) / w.k, rel=1e-12)
+
+
+def test_rms_error():
+    x = np.linspace(-5, 20, 200)
+    eta = 0.1 * np.exp(-x**2)
+    assert profiles.rms_error(x, eta, x[::7], eta[::7]) == pytest.approx(0.0, abs=1e-12)
+    assert profiles.rms_error(x, eta + 0.01, x[::7], eta[::7]) == pytest.approx(0.01, rel=1e-9)
+    assert math.isnan(profiles.rms_error(x, eta, x + 100, eta))

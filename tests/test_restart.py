@@ -18,24 +18,14 @@ from typer.testing import CliRunner
 
 from uprush.cli import app
 
-# 2-D, 800 fluid particles, the paddle moves from t = 0.2 s: a few seconds a run
-TINY = {
-    "name": "tiny", "dim": 2,
-    "tank": {"depth": 0.2, "beach_angle_deg": 20.0},
-    "wave": {"height_ratio": 0.2, "settle_time": 0.2},
-    "particles": {"spacing": 0.02},
-    "physics": {"density_diffusion": True},
-    "time": {"end_time": 1.2},
-    "output": {"snapshot_interval": 0.3},
-}
 UPRUSH = [sys.executable, "-m", "uprush.cli"]
 
 
 @pytest.fixture(scope="module")
-def tiny(tmp_path_factory):
+def tiny(tmp_path_factory, tiny_case):
     d = tmp_path_factory.mktemp("tiny")
     path = d / "tiny.toml"
-    path.write_text(tomli_w.dumps(TINY))
+    path.write_text(tomli_w.dumps(tiny_case))
     return path
 
 

@@ -17,20 +17,14 @@ from typer.testing import CliRunner
 from uprush import study, sweep
 from uprush.cli import app
 
-TINY = {
-    "name": "tiny", "dim": 2,
-    "tank": {"depth": 0.2, "beach_angle_deg": 20.0},
-    "wave": {"height_ratio": 0.2, "settle_time": 0.2},
-    "particles": {"spacing": 0.02},
-    "physics": {"density_diffusion": True},
-    "time": {"end_time": 1.0},
-    "output": {"snapshot_interval": 0.5},
-}
+from conftest import TINY
+
 UPRUSH = [sys.executable, "-m", "uprush.cli"]
 
 
 def _study(tmp: Path, heights, name="tiny4", paper=None) -> Path:
-    (tmp / "tiny.toml").write_text(tomli_w.dumps(TINY))
+    short = {**TINY, "time": {"end_time": 1.0}, "output": {"snapshot_interval": 0.5}}
+    (tmp / "tiny.toml").write_text(tomli_w.dumps(short))
     spec = {"name": name, "kind": "parameter", "base": "tiny.toml",
             "case": [{"set": {"wave.height_ratio": h}, **({"paper": {"R_over_D": paper}} if paper else {})}
                      for h in heights]}

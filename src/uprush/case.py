@@ -204,12 +204,17 @@ def from_toml(text: str, source: str = "case") -> Case:
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as err:
-        msg = str(err)
-        if msg.endswith("(at end of document)"):
-            lines = text.split("\n")
-            msg = msg.replace("end of document", f"line {len(lines)}, column {len(lines[-1]) + 1}")
-        raise CaseError([f"{source}: malformed TOML: {msg}"]) from None
+        raise CaseError([f"{source}: malformed TOML: {toml_error(err, text)}"]) from None
     return from_dict(data)
+
+
+def toml_error(err: tomllib.TOMLDecodeError, text: str) -> str:
+    """tomllib's message, always with a line and column (it says 'end of document' for the last line)."""
+    msg = str(err)
+    if msg.endswith("(at end of document)"):
+        lines = text.split("\n")
+        msg = msg.replace("end of document", f"line {len(lines)}, column {len(lines[-1]) + 1}")
+    return msg
 
 
 def _parse_value(text: str):

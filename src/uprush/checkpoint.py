@@ -52,9 +52,6 @@ class Every:
         value = float(m.group(1))
         return cls(value, m.group(2) or "s") if value > 0 else None
 
-    def __str__(self):
-        return f"{self.value:g}{self.unit}"
-
 
 def save(path: Path, model, sim_state: dict, case_toml: str):
     """Write model and simulation state to ``path`` atomically."""

@@ -277,8 +277,8 @@ def _fig5(s, out) -> str | None:
         sc = ax.scatter(p[:, 0], p[:, 2], c=mesh.point_data["speed"], s=1, cmap="jet", vmin=0, vmax=3)
         ax.set_title(f"t* = {(t - t0) * scale:.2f} (paper {ts})", fontsize=8)
         ax.set_aspect("equal")
-    x_r = r["t_runup_s"]
-    axes[0, 0].set_xlim(summ["tank"]["x_toe"] - 1.0, summ["tank"]["x_shore"] + 1.5 if x_r else None)
+    x_r = summ.get("x_runup_m") or summ["tank"]["x_shore"]
+    axes[0, 0].set_xlim(summ["tank"]["x_toe"] - 1.0, x_r + 0.3)
     fig.colorbar(sc, ax=axes, shrink=0.5, label="speed (m/s)")
     fig.suptitle(f"Fig. 5: {r['label']} ({s.tag}), run-up (left) and washback (right); t* = (t - t_paddle) sqrt(g/H)",
                  fontsize=9)

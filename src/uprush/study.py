@@ -116,7 +116,7 @@ def load(name_or_path: str | Path) -> tuple[StudySpec, Path | None]:
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as err:
-        raise StudyError([f"{name_or_path}: malformed TOML: {err}"]) from None
+        raise StudyError([f"{name_or_path}: malformed TOML: {case_mod.toml_error(err, text)}"]) from None
     try:
         return StudySpec.model_validate(data), where
     except ValidationError as err:

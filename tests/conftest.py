@@ -1,0 +1,22 @@
+"""Shared test inputs."""
+
+import copy
+
+import pytest
+
+# 2-D, 800 fluid particles, the paddle moves from t = 0.2 s: a few seconds a run
+TINY = {
+    "name": "tiny", "dim": 2,
+    "tank": {"depth": 0.2, "beach_angle_deg": 20.0},
+    "wave": {"height_ratio": 0.2, "settle_time": 0.2},
+    "particles": {"spacing": 0.02},
+    "physics": {"density_diffusion": True},
+    "time": {"end_time": 1.2},
+    "output": {"snapshot_interval": 0.3},
+}
+
+
+@pytest.fixture(scope="session")
+def tiny_case():
+    """A fresh copy of the tiny case dictionary."""
+    return copy.deepcopy(TINY)

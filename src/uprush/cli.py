@@ -11,6 +11,7 @@ from __future__ import annotations
 import contextlib
 import errno
 import json
+import math
 from pathlib import Path
 from typing import List, Optional
 
@@ -146,11 +147,16 @@ def _threads():
 
 
 def _report(s: dict):
+    def f(key, fmt):
+        v = s.get(key)
+        return format(v, fmt) if isinstance(v, (int, float)) and math.isfinite(v) else "–"
+
     typer.echo(
-        f"  R/D = {s['R_over_D']:.4f} (run-up law {s['runup_law_R_over_D']:.4f}) at t = {s['t_runup_s']:.3f} s; "
-        f"breaking: {s['breaking']}; u_max = {s['u_max']:.3f} m/s; omega_max = {s['omega_max']:.1f} 1/s"
+        f"  R/D = {f('R_over_D', '.4f')} (run-up law {f('runup_law_R_over_D', '.4f')}) at t = {f('t_runup_s', '.3f')} s; "
+        f"breaking: {s['breaking']}; u_max = {f('u_max', '.3f')} m/s; omega_max = {f('omega_max', '.1f')} 1/s"
     )
-    typer.echo(f"  {s['steps']} steps in {s['wall_s']:.1f} s, {s['particle_steps_per_s'] / 1e6:.3f} M particle-steps/s")
+    typer.echo(f"  {s['steps']} steps in {f('wall_s', '.1f')} s, "
+               f"{f('particle_steps_per_s', '.4g')} particle-steps/s")
 
 
 @app.command()

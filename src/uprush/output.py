@@ -51,7 +51,18 @@ def atomic_write_text(path: Path, text: str):
 
 
 def write_json(path: Path, obj):
-    atomic_write_text(path, json.dumps(obj, indent=2, default=_jsonable) + "\n")
+    """Strict JSON: NaN and infinities (a quantity never measured) become null."""
+    atomic_write_text(path, json.dumps(_finite(obj), indent=2, default=_jsonable, allow_nan=False) + "\n")
+
+
+def _finite(x):
+    if isinstance(x, dict):
+        return {k: _finite(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_finite(v) for v in x]
+    if isinstance(x, (float, np.floating)) and not np.isfinite(x):
+        return None
+    return x
 
 
 def _jsonable(x):

@@ -10,9 +10,11 @@ reader (or a crash) never sees half a file.
 from __future__ import annotations
 
 import csv
+import functools
 import io
 import json
 import os
+import subprocess
 import tempfile
 from pathlib import Path
 
@@ -27,6 +29,20 @@ def _umask() -> int:
 
 
 FILE_MODE = 0o666 & ~_umask()  # what open() would give: mkstemp's 0600 would hide results from colleagues
+
+
+@functools.cache
+def git_commit() -> str:
+    """The source checkout's commit (short hash, '+' if modified), or 'unknown' for an installed package."""
+    here = str(Path(__file__).resolve().parent)
+    try:
+        head = subprocess.run(["git", "-C", here, "rev-parse", "--short", "HEAD"], capture_output=True, text=True,
+                              timeout=10).stdout.strip()
+        dirty = subprocess.run(["git", "-C", here, "status", "--porcelain", "--untracked-files=no"],
+                               capture_output=True, text=True, timeout=10).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+    return (head + ("+" if dirty else "")) if head else "unknown"
 
 
 def atomic_write_bytes(path: Path, data: bytes):

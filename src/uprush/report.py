@@ -23,7 +23,6 @@ import io
 import json
 import math
 import shutil
-import subprocess
 from pathlib import Path
 
 import matplotlib
@@ -109,18 +108,21 @@ def convergence(s: _Study, out: Path, vfolder) -> str:
     md = [f"## Convergence (Table 1), {s.tag}", "", s.status_line(), ""]
     if not rows:
         return "\n".join(md + ["No finished cases."])
-    finest = rows[-1]["R_over_D"]
-    table = []
-    for i, r in enumerate(rows):
-        nxt = rows[i + 1]["R_over_D"] if i + 1 < len(rows) else None
-        table.append([
-            r["spacing_m"], r["n_fluid"] + r["n_wall"], r.get("paper_n_particles"), r["wall_s_per_sim_s"],
-            r.get("paper_wall_s_per_sim_s"), r["R_over_D"], r.get("paper_R_over_D"),
-            abs(_rel(r["R_over_D"], finest)) if r is not rows[-1] else None,
-            abs(_rel(r["R_over_D"], nxt)) if nxt else None,
-        ])
+    def errors(key):
+        vals = [r.get(key) for r in rows]
+        out = []
+        for i, v in enumerate(vals):
+            last = i == len(vals) - 1
+            out.append((None if last or v is None or vals[-1] is None else abs(_rel(v, vals[-1])),
+                        None if last or v is None or vals[i + 1] is None else abs(_rel(v, vals[i + 1]))))
+        return out
+
+    ours, papers = errors("R_over_D"), errors("paper_R_over_D")
+    table = [[r["spacing_m"], r["n_fluid"] + r["n_wall"], r.get("paper_n_particles"), r["wall_s_per_sim_s"],
+              r.get("paper_wall_s_per_sim_s"), r["R_over_D"], r.get("paper_R_over_D"), e[0], pe[0], e[1], pe[1]]
+             for r, e, pe in zip(rows, ours, papers)]
     md.append(_md_table(["Δ (m)", "particles", "paper", "wall s / sim s", "paper (GPU)", "R/D", "paper R/D",
-                         "error vs finest %", "error vs next finer %"], table))
+                         "error vs finest %", "paper", "error vs next finer %", "paper"], table))
     if len(rows) >= 2:
         change = abs(_rel(rows[-2]["R_over_D"], rows[-1]["R_over_D"]))
         md += ["", f"R/D changes by **{change:.2f} %** between the two finest levels (Δ = {rows[-2]['spacing_m']:g} "
@@ -377,15 +379,6 @@ def _profiles(s, r, prof: Path, labp, out) -> str:
 SECTIONS = {"convergence": convergence, "parameter": parameter, "viscosity": viscosity, "bp4": bp4}
 
 
-def _commit() -> str:
-    try:
-        here = Path(__file__).resolve().parent
-        return subprocess.run(["git", "-C", str(here), "rev-parse", "--short", "HEAD"], capture_output=True,
-                              text=True, timeout=10).stdout.strip() or "unknown"
-    except (OSError, subprocess.SubprocessError):
-        return "unknown"
-
-
 def build(d: Path, validation_path: str | Path | None = None) -> Path:
     """Write ``d/report/report.md`` (and its figures); return its path."""
     d = Path(d)
@@ -396,19 +389,20 @@ def build(d: Path, validation_path: str | Path | None = None) -> Path:
     out = d / "report"
     out.mkdir(parents=True, exist_ok=True)
     md = ["# uprush validation report", "",
-          f"uprush {__version__}, commit `{_commit()}`, {datetime.date.today().isoformat()}. "
+          f"uprush {__version__}, commit `{output.git_commit()}`, {datetime.date.today().isoformat()}. "
           f"Validation data: `{vfolder if vfolder else 'not found'}`.", ""]
     paddle = None
     for sd in dirs:
         s = _Study(sd)
         section = SECTIONS.get(s.spec.kind)
         md += [section(s, out, vfolder) if section else f"## {s.spec.name} ({s.tag})\n\n{s.status_line()}", ""]
-        if paddle is None and s.done:
-            src = study_mod.case_dir(sd, s.case_of(s.done[0])) / "paddle.png"
+        if paddle is None and s.done:  # the paper's Fig. 2 case: H/D = 0.1, D = 0.4 m, or the nearest
+            r = min(s.done, key=lambda r: abs(r["H_over_D"] - 0.1) + abs(r["depth_m"] - 0.4))
+            src = study_mod.case_dir(sd, s.case_of(r)) / "paddle.png"
             if src.exists():
                 paddle = f"fig2_paddle_{s.spec.name}_{s.dim}d.png"
                 shutil.copyfile(src, out / paddle)
-                md += [f"## Paddle motion (Fig. 2)", "", f"Case `{s.done[0]['label']}` of `{s.spec.name}` ({s.tag}):",
+                md += ["## Paddle motion (Fig. 2)", "", f"Case `{r['label']}` of `{s.spec.name}` ({s.tag}):",
                        "", f"![paddle]({paddle})", ""]
     path = out / "report.md"
     output.atomic_write_text(path, "\n".join(md) + "\n")

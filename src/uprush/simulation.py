@@ -27,7 +27,7 @@ from typing import Callable
 
 import numpy as np
 
-from . import checkpoint, diagnostics, output, profiles
+from . import __version__, checkpoint, diagnostics, output, profiles
 from .breaking import BreakingDetector
 from .figures import paddle_figure
 from .runup import RunupGauge
@@ -339,6 +339,7 @@ class Simulation:
         return {
             "status": status,
             "reason": reason,
+            "uprush": {"version": __version__, "commit": output.git_commit()},
             "R_over_D": R / D,
             "runup_m": R,
             "t_runup_s": self.runup.t_R,

@@ -182,3 +182,16 @@ def test_bad_study_file_is_refused(tmp_path):
     path.write_text('name = "x"\nbase = "demo"\n[[case]]\nset = { "wave.heigth_ratio" = 0.1 }\n')
     res = CliRunner().invoke(app, ["study", str(path), "--out", str(tmp_path / "o")])
     assert res.exit_code == 2 and "wave.heigth_ratio" in res.output and not (tmp_path / "o").exists()
+
+
+def test_existing_scheduler(tmp_path, one_by_one, four):
+    """--scheduler ADDRESS runs the cases on a cluster someone else started."""
+    from dask.distributed import LocalCluster
+
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        out = tmp_path / "s"
+        proc = _run_study(four, out, "--scheduler", address := cluster.scheduler_address)
+        log, _ = proc.communicate(timeout=600)
+    assert proc.returncode == 0, log
+    assert f"scheduler {address}" in log
+    assert _table(out) == one_by_one

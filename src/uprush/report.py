@@ -37,6 +37,9 @@ from .breaking import runup_breaking_limit, washback_limit  # noqa: E402
 from .tank import runup_law  # noqa: E402
 
 DPI = 80
+REST_NOTE = ("R/D is the shoreline particle's height above the nominal depth D (the paper's definition); "
+             "'from rest' measures it from the model's own settled shoreline at the paddle start, which sits "
+             "0.4-0.6 Δ above D (wall gap, free-surface layer): the difference is a resolution error.")
 FIG5_T_STAR = [18.161, 19.047, 19.932, 20.818, 27.905, 28.791, 29.677, 30.653, 31.499, 32.335]
 
 
@@ -119,15 +122,16 @@ def convergence(s: _Study, out: Path, vfolder) -> str:
 
     ours, papers = errors("R_over_D"), errors("paper_R_over_D")
     table = [[r["spacing_m"], r["n_fluid"] + r["n_wall"], r.get("paper_n_particles"), r["wall_s_per_sim_s"],
-              r.get("paper_wall_s_per_sim_s"), r["R_over_D"], r.get("paper_R_over_D"), e[0], pe[0], e[1], pe[1]]
-             for r, e, pe in zip(rows, ours, papers)]
-    md.append(_md_table(["Δ (m)", "particles", "paper", "wall s / sim s", "paper (GPU)", "R/D", "paper R/D",
-                         "error vs finest %", "paper", "error vs next finer %", "paper"], table))
+              r.get("paper_wall_s_per_sim_s"), r["R_over_D"], r["R_over_D_rest"], r.get("paper_R_over_D"), e[0], pe[0],
+              e[1], pe[1]] for r, e, pe in zip(rows, ours, papers)]
+    md.append(_md_table(["Δ (m)", "particles", "paper", "wall s / sim s", "paper (GPU)", "R/D", "R/D from rest",
+                         "paper R/D", "error vs finest %", "paper", "error vs next finer %", "paper"], table))
     if len(rows) >= 2:
         change = abs(_rel(rows[-2]["R_over_D"], rows[-1]["R_over_D"]))
-        md += ["", f"R/D changes by **{change:.2f} %** between the two finest levels (Δ = {rows[-2]['spacing_m']:g} "
-               f"and {rows[-1]['spacing_m']:g} m; acceptance < 3 %). Wall time is this run's machine, the paper's a "
-               "Tesla M2075 GPU; particle counts include wall particles."]
+        change_rest = abs(_rel(rows[-2]["R_over_D_rest"], rows[-1]["R_over_D_rest"]) or float("nan"))
+        md += ["", f"R/D changes by **{change:.2f} %** ({change_rest:.2f} % from rest) between the two finest levels "
+               f"(Δ = {rows[-2]['spacing_m']:g} and {rows[-1]['spacing_m']:g} m; acceptance < 3 %). Wall time is this "
+               "run's machine, the paper's a Tesla M2075 GPU; particle counts include wall particles.", "", REST_NOTE]
     fig, ax = plt.subplots(figsize=(5, 3.5))
     ax.plot([r["spacing_m"] for r in rows], [r["R_over_D"] for r in rows], "o-", label=f"uprush {s.tag}")
     pr = [(r["spacing_m"], r.get("paper_R_over_D")) for r in rows if r.get("paper_R_over_D")]
@@ -154,9 +158,11 @@ def parameter(s: _Study, out: Path, vfolder) -> str:
         if d is not None and h_dx >= 4 - 1e-9 and _regime_ok(r):
             diffs.append(abs(d))
         table.append([r["H_over_D"], r["beta_deg"], r["depth_m"], r["spacing_m"], h_dx, r["R_over_D"],
-                      r["paper_R_over_D"], d, runup_law(r["H_over_D"], r["beta_deg"]), r["breaking"], r["status"]])
-    md.append(_md_table(["H/D", "β (°)", "D (m)", "Δ (m)", "H/Δ", "R/D", "paper R/D", "diff %", "law (Eq. 18)",
-                         "breaking", "status"], table))
+                      r["R_over_D_rest"], r["paper_R_over_D"], d, runup_law(r["H_over_D"], r["beta_deg"]),
+                      r["breaking"], r["status"]])
+    md.append(_md_table(["H/D", "β (°)", "D (m)", "Δ (m)", "H/Δ", "R/D", "R/D from rest", "paper R/D", "diff %",
+                         "law (Eq. 18)", "breaking", "status"], table))
+    md += ["", REST_NOTE]
     if diffs:
         md += ["", f"Non-breaking cases with H ≥ 4Δ: **{len(diffs)}**, mean |diff| **{np.mean(diffs):.1f} %**, "
                f"max {np.max(diffs):.1f} %, {sum(d <= 20 for d in diffs)} within 20 % of Table 2."]
@@ -324,9 +330,11 @@ def bp4(s: _Study, out: Path, vfolder) -> str:
     for r in sorted(s.done, key=lambda r: r["H_over_D"]):
         near = validation.lab_runup_at(vfolder, r["H_over_D"])
         interp = float(np.exp(np.interp(np.log(r["H_over_D"]), np.log(lh), np.log(lr))))
-        table.append([r["H_over_D"], r["H_over_D"] * r["depth_m"] / r["spacing_m"], r["R_over_D"], near, interp,
-                      _rel(r["R_over_D"], interp), r["breaking"]])
-    md.append(_md_table(["H/d", "H/Δ", "R/d model", "lab (±0.01)", "lab (interpolated)", "diff %", "breaking"], table))
+        table.append([r["H_over_D"], r["H_over_D"] * r["depth_m"] / r["spacing_m"], r["R_over_D"], r["R_over_D_rest"],
+                      near, interp, _rel(r["R_over_D"], near), _rel(r["R_over_D_rest"], near), r["breaking"]])
+    md.append(_md_table(["H/d", "H/Δ", "R/d", "R/d from rest", "lab (±0.01)", "lab (interpolated)", "diff %",
+                         "diff % from rest", "breaking"], table))
+    md += ["", REST_NOTE]
     fig, ax = plt.subplots(figsize=(6, 4))
     for flag, m, label in ((0, "o", "lab, non-breaking"), (1, "x", "lab, breaking")):
         sel = lab["breaking"] == flag

@@ -3,6 +3,12 @@ at least N neighbours (N ~ 10) is the shoreline; the run-up is its **vertical**
 height above still water (the paper says "y-position"; its vertical axis is z).
 
 Requiring N neighbours excludes spray and single particles left on the beach.
+
+The model's settled shoreline does not sit exactly at z = D: the wall gap and the
+thin free-surface layer lift the water by a fraction of a spacing (0.4-0.6 dx
+measured), and the shoreline particle is a particle centre.  ``rest_referenced``
+measures the run-up from the shoreline's own height when the paddle starts
+instead, which removes that resolution-dependent offset; the summary reports both.
 """
 
 import numba as nb
@@ -42,3 +48,19 @@ class RunupGauge:
         if z - self.depth > self.R:
             self.R, self.t_R, self.x_R = z - self.depth, t, x
         return x, z
+
+
+def rest_referenced(t, z, t_start):
+    """(R, t_R, z_rest): the run-up above the shoreline's height at the paddle start.
+
+    ``t``, ``z``: shoreline samples (nan where none); z_rest is the last sample at or
+    before ``t_start``; R the largest z - z_rest after it.  nan where undefined.
+    """
+    t, z = np.asarray(t, dtype=float), np.asarray(z, dtype=float)
+    before = np.flatnonzero((t <= t_start + 1e-12) & np.isfinite(z))
+    after = np.flatnonzero((t > t_start) & np.isfinite(z))
+    if not before.size or not after.size:
+        return float("nan"), float("nan"), float("nan")
+    z_rest = float(z[before[-1]])
+    k = after[np.argmax(z[after])]
+    return float(z[k] - z_rest), float(t[k]), z_rest

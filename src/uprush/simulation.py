@@ -30,7 +30,7 @@ import numpy as np
 from . import __version__, checkpoint, diagnostics, output, profiles
 from .breaking import BreakingDetector
 from .figures import paddle_figure
-from .runup import RunupGauge
+from .runup import RunupGauge, rest_referenced
 from .velocity_gradient import vorticity_magnitude
 
 DENSITY_BAND = (0.8, 1.25)  # rho / rho0 outside this band is unphysical for a weakly compressible run
@@ -336,6 +336,8 @@ class Simulation:
         m = self.model
         D = self.case.tank.depth
         R = self.runup.R
+        rows = np.array([r[:3] for r in self.rows], dtype=float).reshape(-1, 3)
+        R_rest, t_rest, z_rest = rest_referenced(rows[:, 0], rows[:, 2], m.wave.t_start)
         return {
             "status": status,
             "reason": reason,
@@ -344,6 +346,9 @@ class Simulation:
             "runup_m": R,
             "t_runup_s": self.runup.t_R,
             "x_runup_m": self.runup.x_R,
+            "R_over_D_rest": R_rest / D,
+            "t_runup_rest_s": t_rest,
+            "shoreline_rest_offset_m": z_rest - D,
             "u_max": self.u_max[0],
             "t_u_max_s": self.u_max[1],
             "omega_max": self.omega_max[0],

@@ -41,16 +41,18 @@ from importlib import resources
 from pathlib import Path
 from typing import Any, Literal, Optional
 
+import numpy as np
 import tomli_w
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from . import case as case_mod
 from . import output, rundir
+from .runup import rest_referenced
 
 STUDY_FILE = "study.toml"
 TABLE_COLUMNS = [
     "label", "key", "status", "dim", "H_over_D", "beta_deg", "depth_m", "spacing_m", "viscosity", "n_fluid", "n_wall",
-    "R_over_D", "t_runup_s", "runup_law_R_over_D", "u_max", "t_u_max_s", "omega_max", "t_omega_max_s", "breaking",
+    "R_over_D", "t_runup_s", "R_over_D_rest", "shoreline_rest_offset_m", "runup_law_R_over_D", "u_max", "t_u_max_s", "omega_max", "t_omega_max_s", "breaking",
     "t_break_s", "steps", "sim_time_s", "wall_s", "wall_s_per_sim_s", "particle_steps_per_s", "error",
 ]
 
@@ -244,6 +246,10 @@ def row(p: PlannedCase, d: Path) -> dict:
     s = {}
     if (d / "summary.json").exists():
         s = json.loads((d / "summary.json").read_text())
+        if "R_over_D_rest" not in s and (d / "timeseries.csv").exists():  # written before uprush reported it
+            ts = np.genfromtxt(d / "timeseries.csv", delimiter=",", names=True)
+            R, _, z = rest_referenced(ts["t"], ts["shoreline_z"], s["resolved"]["paddle_start"])
+            s.update(R_over_D_rest=R / c.tank.depth, shoreline_rest_offset_m=z - c.tank.depth)
     for k in TABLE_COLUMNS:
         if k not in r:
             r[k] = s.get(k)

@@ -213,17 +213,20 @@ def case_status(d: Path) -> str:
 
 
 def claim(out: Path, spec: StudySpec, dim: int, where: Path | None = None):
-    """Record the study in ``out`` (refusing a directory that holds another study or dimension)."""
+    """Record the study in ``out``, refusing a directory that holds another study (name or dimension).
+
+    The same study with edited cases may reuse its directory: cases are stored by the hash of the
+    resolved case, so unchanged cases are kept and only new ones run.
+    """
     if where is not None and spec.base.endswith(".toml") and not Path(spec.base).is_absolute():
         spec = spec.model_copy(update={"base": str((where / spec.base).resolve())})
     out = Path(out)
     if (out / STUDY_FILE).exists():
         old, old_dim = read_study_file(out)
-        if old != spec or old_dim != dim:
-            raise StudyError([f"--out {out}: holds the {old_dim}-D study {old.name!r}, which differs from this "
-                              f"{dim}-D study {spec.name!r}; choose another directory"])
-        return
-    if out.exists() and any(out.iterdir()):
+        if old.name != spec.name or old_dim != dim:
+            raise StudyError([f"--out {out}: holds the {old_dim}-D study {old.name!r}, not the {dim}-D study "
+                              f"{spec.name!r}; choose another directory"])
+    elif out.exists() and any(out.iterdir()):
         raise StudyError([f"--out {out}: is not empty and holds no uprush study; choose another directory"])
     out.mkdir(parents=True, exist_ok=True)
     data = spec.model_dump(mode="json", exclude_none=True)

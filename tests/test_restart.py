@@ -91,11 +91,13 @@ def test_killed_run_resumes_to_the_same_final_state(tiny, uninterrupted):
     _assert_same_run(out, uninterrupted)
 
 
-def test_sigint_stops_with_a_checkpoint_and_resumes(tiny, uninterrupted):
-    out = tiny.parent / "interrupted"
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
+def test_signal_stops_with_a_checkpoint_and_resumes(tiny, uninterrupted, sig):
+    """Ctrl-C, or the TERM a batch system sends at the end of a job's wall time."""
+    out = tiny.parent / f"interrupted-{sig.name}"
     proc = _start(tiny, out)
     _wait_for_checkpoint(proc, out, 0.3)
-    proc.send_signal(signal.SIGINT)
+    proc.send_signal(sig)
     _, err = proc.communicate(timeout=120)
     assert proc.returncode == 130, err
     assert b"--resume" in err

@@ -12,6 +12,7 @@ import contextlib
 import errno
 import json
 import math
+import signal
 from pathlib import Path
 from typing import List, Optional
 
@@ -213,6 +214,7 @@ def study(
         out = out or Path("runs") / f"{spec.name}-{dim}d"
         study_mod.claim(out, spec, dim, where)
         typer.echo(f"uprush study {spec.name} ({dim}-D) into {out}")
+        signal.signal(signal.SIGTERM, signal.default_int_handler)  # a batch system's TERM stops it like Ctrl-C
         try:
             rows = sweep.run(out, plan, opts, checkpoint_every=checkpoint_every, progress=progress, log=typer.echo)
         except KeyboardInterrupt:

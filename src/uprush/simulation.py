@@ -13,7 +13,7 @@ A run that goes unstable (non-finite values, density out of band, a collapsing
 time step, a particle leaving the domain) stops with ``InstabilityError`` saying
 when, where and what; ``summary.json`` then has ``status = "failed"`` and the
 reason, and ``last_good.vtu`` the particles at the last sample that passed every
-check.  SIGINT (Ctrl-C) stops at the end of the current step with a checkpoint
+check.  SIGINT (Ctrl-C) or SIGTERM stops at the end of the current step with a checkpoint
 and raises ``Interrupted``; ``Simulation.resume`` continues from the checkpoint.
 """
 
@@ -310,17 +310,18 @@ class Simulation:
         return summary
 
     def _catch_sigint(self):
-        """Turn SIGINT into a clean stop at the next step boundary; return the function that undoes it."""
+        """Turn SIGINT and SIGTERM (a batch system's wall-time warning) into a clean stop at the next
+        step boundary; return the function that undoes it."""
         if threading.current_thread() is not threading.main_thread() or not self.out_dir:
             return lambda: None
 
         def handler(signum, frame):
-            if self._stop:  # a second Ctrl-C: stop now
+            if self._stop:  # a second signal: stop now
                 raise KeyboardInterrupt
             self._stop = True
 
-        old = signal.signal(signal.SIGINT, handler)
-        return lambda: signal.signal(signal.SIGINT, old)
+        old = {sig: signal.signal(sig, handler) for sig in (signal.SIGINT, signal.SIGTERM)}
+        return lambda: [signal.signal(sig, h) for sig, h in old.items()]
 
     def _write_failure(self, err: InstabilityError):
         """summary.json with status failed, the time series so far, and the last good particles."""

@@ -28,11 +28,13 @@ def shoreline_particle(pos, nnb, nmin):
 
 
 class RunupGauge:
-    """Keeps the shoreline time series and the maximum run-up R with its time."""
+    """Keeps the shoreline and the maximum run-up R with its time, counted from the paddle start
+    (the start-up transient of the lattice can throw the shoreline up the beach while settling)."""
 
-    def __init__(self, depth: float, min_neighbours: int):
+    def __init__(self, depth: float, min_neighbours: int, t_start: float = 0.0):
         self.depth = depth
         self.nmin = min_neighbours
+        self.t_start = t_start
         self.R = -np.inf
         self.t_R = float("nan")
         self.x_R = float("nan")
@@ -45,7 +47,7 @@ class RunupGauge:
             return self.last
         x, z = float(pos[i, 0]), float(pos[i, 2])
         self.last = (x, z)
-        if z - self.depth > self.R:
+        if t >= self.t_start and z - self.depth > self.R:
             self.R, self.t_R, self.x_R = z - self.depth, t, x
         return x, z
 

@@ -68,7 +68,7 @@ class Simulation:
         self.callbacks = list(callbacks)
         self.progress = progress
         nmin = self.case.min_neighbours
-        self.runup = RunupGauge(self.case.tank.depth, nmin)
+        self.runup = RunupGauge(self.case.tank.depth, nmin, model.wave.t_start)
         tank = model.tank
         self.breaking = BreakingDetector(
             self.case.particles.spacing, tank.x_piston + self.case.tank.depth + 0.5 * model.wave.stroke,
@@ -347,6 +347,7 @@ class Simulation:
             "runup_m": R,
             "t_runup_s": self.runup.t_R,
             "x_runup_m": self.runup.x_R,
+            "runup_counted_from_s": self.runup.t_start,
             "R_over_D_rest": R_rest / D,
             "t_runup_rest_s": t_rest,
             "shoreline_rest_offset_m": z_rest - D,

@@ -249,10 +249,8 @@ def row(p: PlannedCase, d: Path) -> dict:
     s = {}
     if (d / "summary.json").exists():
         s = json.loads((d / "summary.json").read_text())
-        if "R_over_D_rest" not in s and (d / "timeseries.csv").exists():  # written before uprush reported it
-            ts = np.genfromtxt(d / "timeseries.csv", delimiter=",", names=True)
-            R, _, z = rest_referenced(ts["t"], ts["shoreline_z"], s["resolved"]["paddle_start"])
-            s.update(R_over_D_rest=R / c.tank.depth, shoreline_rest_offset_m=z - c.tank.depth)
+        if "runup_counted_from_s" not in s and (d / "timeseries.csv").exists():
+            s.update(_from_samples(d / "timeseries.csv", s["resolved"]["paddle_start"], c.tank.depth))
     for k in TABLE_COLUMNS:
         if k not in r:
             r[k] = s.get(k)
@@ -262,6 +260,19 @@ def row(p: PlannedCase, d: Path) -> dict:
     for k, v in p.paper.items():
         r[f"paper_{k}"] = v
     return r
+
+
+def _from_samples(path: Path, t_start: float, D: float) -> dict:
+    """Run-up from the 0.01 s samples after the paddle start, for runs made before the gauge ignored the
+    settling transient (those summaries' R_over_D can hold a start-up splash instead of the wave)."""
+    ts = np.genfromtxt(path, delimiter=",", names=True)
+    t, z = ts["t"], ts["shoreline_z"]
+    after = (t >= t_start) & np.isfinite(z)
+    R_rest, _, z_rest = rest_referenced(t, z, t_start)
+    k = np.flatnonzero(after)[np.argmax(z[after])] if after.any() else None
+    return {"R_over_D": float(z[k] - D) / D if k is not None else None,
+            "t_runup_s": float(t[k]) if k is not None else None,
+            "R_over_D_rest": R_rest / D, "shoreline_rest_offset_m": z_rest - D, "R_from_samples": True}
 
 
 def _reason(summary: dict) -> str:

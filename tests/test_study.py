@@ -8,13 +8,12 @@ import sys
 import time
 from pathlib import Path
 
-import numba
 import psutil
 import pytest
 import tomli_w
 from typer.testing import CliRunner
 
-from uprush import study, sweep
+from uprush import study
 from uprush.cli import app
 
 from conftest import TINY
@@ -55,18 +54,23 @@ def four(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def one_by_one(four, tmp_path_factory):
-    """The four cases run in this process, one after the other, with one numba thread."""
+    """The four cases run one after the other with `uprush run`, one numba thread each.
+
+    Fresh processes, as a user would run them: a long-lived process (this pytest run) can have had
+    its floating-point mode changed by a library it loaded (flush-to-zero), which moves results in
+    the 11th digit.
+    """
     spec, where = study.load(four)
     plan = study.plan(spec, 2, where)
     out = tmp_path_factory.mktemp("serial")
-    before = numba.get_num_threads()
-    try:
-        for p in plan.cases:
-            res = sweep.run_case(p.case.to_toml(), str(out / p.key), threads=1)
-            assert res["status"] == "completed", res
-    finally:
-        numba.set_num_threads(before)
-    return {p.label: json.loads((out / p.key / "summary.json").read_text())["R_over_D"] for p in plan.cases}
+    results = {}
+    for p in plan.cases:
+        path = out / f"{p.key}.toml"
+        path.write_text(p.case.to_toml())
+        subprocess.run(UPRUSH + ["run", str(path), "--out", str(out / p.key), "--threads", "1", "--no-progress"],
+                       check=True, capture_output=True)
+        results[p.label] = json.loads((out / p.key / "summary.json").read_text())["R_over_D"]
+    return results
 
 
 @pytest.fixture(scope="module")

@@ -160,10 +160,14 @@ class Simulation:
         m = self.model
         grad = m.compute_gradient()
         self.snapshots.write(m.t, m.pos, {
-            "velocity": m.vel, "speed": np.sqrt((m.vel**2).sum(axis=1)), "density": m.rho,
-            "pressure": m.pressure(), "vorticity": vorticity_magnitude(grad), "neighbours": m.nnb.astype(np.int32),
-            "id": m.ids.astype(np.int64),
+            **self._particle_fields(m.vel, m.rho, m.ids),
+            "vorticity": vorticity_magnitude(grad), "neighbours": m.nnb.astype(np.int32),
         })
+
+    def _particle_fields(self, vel, rho, ids) -> dict:
+        """Point data every particle file carries: velocity, speed, density, pressure, id."""
+        return {"velocity": vel, "speed": np.sqrt((vel**2).sum(axis=1)), "density": rho,
+                "pressure": self.model.pressure(rho), "id": ids.astype(np.int64)}
 
     PROFILE_HEADER = ["t_star", "t", "x", "x_over_d", "eta_over_d"]
 
@@ -327,10 +331,7 @@ class Simulation:
         """summary.json with status failed, the time series so far, and the last good particles."""
         if self._good is not None:
             t, pos, vel, rho, ids = self._good
-            output.write_points_vtu(self.out_dir / "last_good.vtu", pos, {
-                "velocity": vel, "speed": np.sqrt((vel**2).sum(axis=1)), "density": rho,
-                "pressure": self.model.pressure(rho), "id": ids.astype(np.int64),
-            })
+            output.write_points_vtu(self.out_dir / "last_good.vtu", pos, self._particle_fields(vel, rho, ids))
         self.write_outputs(self.summary(status="failed", reason=err.diagnosis))
 
     def summary(self, status: str = "completed", reason: dict | None = None) -> dict:

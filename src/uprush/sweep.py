@@ -115,7 +115,7 @@ def jobqueue_cluster(opts: ClusterOptions):
     )
 
 
-def client_for(opts: ClusterOptions, log=print):
+def client_for(opts: ClusterOptions):
     """A dask ``Client`` for the options, and what it is, in words."""
     from dask.distributed import Client, LocalCluster
 
@@ -145,7 +145,7 @@ def run(out: Path, plan: study_mod.Plan, opts: ClusterOptions, checkpoint_every:
     todo = [p for p in planned if study_mod.case_status(study_mod.case_dir(out, p)) != "done"]
     log(f"study: {len(planned)} case(s), {len(planned) - len(todo)} done already, {len(todo)} to run")
     if todo:
-        client, what = client_for(opts, log)
+        client, what = client_for(opts)
         log(f"  running on {what}; dashboard: {client.dashboard_link or 'off'}")
         client.run(_ignore_sigint)  # Ctrl-C stops the study here, not the cases mid-write on the workers
         try:

@@ -15,12 +15,15 @@ def bp4():
 
 
 def test_still_water_profile_is_flat(bp4):
-    """The initial lattice's surface is the still-water level: eta = 0 over the constant depth."""
+    """The initial lattice's surface is the still-water level: eta = 0 over the constant depth, to within
+    the amount the top layer (centre + dx/2 is the surface) is thicker than dx: the column's mean
+    compression, about g D / (2 c0^2) = 0.3 % of dx here."""
     m = bp4
-    x, eta = profiles.surface_profile(m.pos, np.full(m.n_fluid, 99), 3, m.case.particles.spacing, m.tank.D,
-                                      m.tank.x_end)
+    dx = m.case.particles.spacing
+    x, eta = profiles.surface_profile(m.pos, np.full(m.n_fluid, 99), 3, dx, m.tank.D, m.tank.x_end)
     flat = (x > m.tank.x_piston + 0.05) & (x < m.tank.x_toe)
-    assert np.nanmax(np.abs(eta[flat])) < 1e-9
+    compression = m.case.physics.g * m.tank.D / (2.0 * m.resolved.c0**2)
+    assert np.nanmax(np.abs(eta[flat])) < compression * dx
 
 
 def test_lab_coordinates(bp4):

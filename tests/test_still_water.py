@@ -17,8 +17,9 @@ def settled():
     return model, mass0
 
 
-@pytest.mark.xfail(reason="known defect: bottom (wall) layer ~5-9 % and near-surface layers up to ~17 % below "
-                   "hydrostatic; residual settling noise ~0.07 m/s (see closing note of the core issue)", strict=False)
+@pytest.mark.xfail(reason="known defect: the bottom (wall) layer ~6 % (worst 10 %) below hydrostatic, and the "
+                   "two layers above it squeezed by the wall-truncated kernel, so the column settles ~0.17 dx and the "
+                   "layers 3-4 dx under the surface read 5-8 % low; layers 3-12 are within 2 %", strict=False)
 def test_hydrostatic_pressure(settled):
     """p within 3 % of rho0 g (D - z) below the top two layers, in the constant-depth section."""
     model, _ = settled
@@ -36,6 +37,16 @@ def test_hydrostatic_pressure(settled):
 def test_water_at_rest(settled):
     model, _ = settled
     assert np.sqrt((model.vel**2).sum(axis=1)).max() < 0.05
+
+
+def test_bottom_layer_settles_half_a_spacing_above_the_floor(settled):
+    """The walls lie the MK equilibrium gap outside the nominal floor, so the settled bottom layer sits
+    where the lattice put it, dx/2 above the nominal floor (within 0.1 dx; 0.82 dx without the offset)."""
+    model, _ = settled
+    dx = model.case.particles.spacing
+    flat = (model.pos[:, 0] > model.tank.x_piston + 4 * dx) & (model.pos[:, 0] < model.tank.x_toe - 4 * dx)
+    bottom = model.pos[flat & (model.pos[:, 2] < dx), 2]
+    assert bottom.mean() == pytest.approx(0.5 * dx, abs=0.1 * dx)
 
 
 def test_no_particle_leaves_the_tank(settled):

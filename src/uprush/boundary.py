@@ -38,6 +38,9 @@ and vanishes at the sheet, so the hydrostatic equilibrium sits at the top of the
 force curve and the start-up compression at the beach pushed particles through
 (3-D, dx <= 0.025 m; a denser sheet does not help).  The 3-D default factor is
 therefore 3, which holds that start-up with the bottom layer ~0.8 dx above the bed.
+Any K above the hydrostatic value holds the bottom layer further off than dx/2
+(``equilibrium_gap``); the tank lays the wall particles that much less dx/2 outside
+the nominal walls, so the settled water fills the nominal tank.
 No-slip comes from the viscous term evaluated with the wall velocity.
 """
 
@@ -65,7 +68,6 @@ def hydrostatic_k(dim: int, dx: float, h: float, beta_w: float, depth: float, g:
     from . import eos
     from .kernels import wendland_alpha, wendland_f
 
-    ds = dx / beta_w
     n = int(2 * h / dx) + 2
     z0 = 0.5 * dx
     # fluid lattice above the wall, around the particle at (0, z0)
@@ -87,11 +89,33 @@ def hydrostatic_k(dim: int, dx: float, h: float, beta_w: float, depth: float, g:
     Pi = Pj[np.argmin(rj)]
     F = np.array([wendland_f(r, h, alpha) for r in rj])
     a_pz = -(m * (Pi + Pj) * F * (-rel[-1])).sum()  # r_i - r_j has z component -(z_j - z0)
-    # wall lattice (spacing ds) under the particle, half a fluid spacing off a wall particle
+    return (g - a_pz) / wall_support(z0, dim, dx, h, beta_w)
+
+
+def wall_support(z: float, dim: int, dx: float, h: float, beta_w: float) -> float:
+    """sum_k z W_b(r_k) / (beta^(d-1) r_k^2): the normal MK force per unit K on a particle
+    at height z above a flat wall of spacing dx/beta (half a fluid spacing off a wall particle)."""
+    ds = dx / beta_w
     k = np.arange(-int(4 * h / ds) - 2, int(4 * h / ds) + 3) * ds
     offsets = [k + 0.5 * dx] if dim == 2 else np.meshgrid(k + 0.5 * dx, k + 0.5 * dx, indexing="ij")
     rho2 = sum(o**2 for o in offsets).ravel()
-    r = np.sqrt(rho2 + z0 * z0)
+    r = np.sqrt(rho2 + z * z)
     wb = np.array([boundary_kernel(ri, h) for ri in r])
-    support = (z0 * wb / (r * r)).sum() / beta_w ** (dim - 1)
-    return (g - a_pz) / support
+    return float((z * wb / (r * r)).sum() / beta_w ** (dim - 1))
+
+
+def equilibrium_gap(dim: int, dx: float, h: float, beta_w: float, factor: float) -> float:
+    """Height above a flat wall at which the bottom layer settles when K = factor x ``hydrostatic_k``.
+
+    The load (gravity and the one-sided pressure force) does not change when the
+    water column moves up rigidly, so the gap z solves
+    wall_support(z) = wall_support(dx/2) / factor on the falling side of the force
+    curve (dx/2 <= z < 2h).  ``tank.build_tank`` lays the walls this much less
+    dx/2 outside the nominal bed, so the settled water fills the nominal geometry.
+    """
+    from scipy.optimize import brentq
+
+    if factor <= 1.0:
+        return 0.5 * dx
+    target = wall_support(0.5 * dx, dim, dx, h, beta_w) / factor
+    return float(brentq(lambda z: wall_support(z, dim, dx, h, beta_w) - target, 0.5 * dx, 2.0 * h, xtol=1e-9 * dx))

@@ -21,7 +21,7 @@ import tomli_w
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from . import profiles
-from .boundary import hydrostatic_k
+from .boundary import equilibrium_gap, hydrostatic_k
 from .eos import tait_b
 from .tank import auto_height, auto_l1, expected_runup, piston_x, runup_law, smallest_runup
 from .wavemaker import Goring
@@ -69,6 +69,10 @@ class PhysicsSpec(_Section):
     )
     wall_k_dynamic: bool = Field(
         True, description="K at least (1 + u_ref^2 / (2 g D)) x hydrostatic: walls hold the flow's stagnation pressure"
+    )
+    wall_offset: bool = Field(
+        True, description="lay the walls at the settled gap (less dx/2) outside the nominal tank, so that the "
+        "settled water fills it: depth D, shoreline at the nominal beach (boundary.equilibrium_gap)",
     )
 
 
@@ -260,6 +264,7 @@ class Resolved:
     c0: float
     u_ref: float
     mk_k: float
+    wall_offset: float
     l1: float
     height: float
     runup_law_R_over_D: float
@@ -315,6 +320,17 @@ def wall_k_factor(case: Case) -> float:
     return case.physics.wall_k_factor or (2.0 if case.dim == 2 else 3.0)
 
 
+def wall_k(case: Case, u_ref: float, c0: float) -> tuple[float, float]:
+    """(K, wall offset): K = hydrostatic K x max(wall_k_factor, 1 + u_ref^2 / (2 g D) if dynamic); the
+    offset is how far outside the nominal walls the wall particles go (0 without ``physics.wall_offset``)."""
+    ph, dx = case.physics, case.particles.spacing
+    h, D = case.particles.h_factor * dx, case.tank.depth
+    factor = max(wall_k_factor(case), 1.0 + u_ref**2 / (2.0 * ph.g * D) if ph.wall_k_dynamic else 0.0)
+    k = hydrostatic_k(case.dim, dx, h, ph.wall_spacing_ratio, D, ph.g, ph.rho0, tait_b(ph.rho0, c0)) * factor
+    offset = equilibrium_gap(case.dim, dx, h, ph.wall_spacing_ratio, factor) - 0.5 * dx if ph.wall_offset else 0.0
+    return k, offset
+
+
 def resolve(case: Case) -> Resolved:
     """Derive h, c0, K, tank sizes and the end time; raise ``CaseError`` listing every problem of ``check``."""
     problems = check(case)
@@ -330,6 +346,7 @@ def resolve(case: Case) -> Resolved:
     # largest expected speed: the wave celerity, or the ballistic speed to climb the run-up
     u_ref = max(math.sqrt(g * (D + H)), math.sqrt(2.0 * g * R_exp * D))
     c0 = case.physics.c0 or case.physics.c0_factor * u_ref
+    mk_k, offset = wall_k(case, u_ref, c0)
     l1 = case.tank.l1 if case.tank.l1 is not None else auto_l1(H, D, g)
     l1 = math.ceil(l1 / dx - 1e-9) * dx
     height = case.tank.height if case.tank.height is not None else auto_height(H, D, beta, dx)
@@ -347,10 +364,6 @@ def resolve(case: Case) -> Resolved:
             end = max(end, profiles.model_time(max(case.output.profile_t_star), wave, at, g) + 0.05)
     return Resolved(
         H=H, h=case.particles.h_factor * dx, c0=c0, u_ref=u_ref,
-        mk_k=hydrostatic_k(
-            case.dim, dx, case.particles.h_factor * dx, case.physics.wall_spacing_ratio, D, g,
-            case.physics.rho0, tait_b(case.physics.rho0, c0),
-        ) * max(wall_k_factor(case), 1.0 + u_ref**2 / (2.0 * g * D) if case.physics.wall_k_dynamic else 0.0),
-        l1=l1, height=height,
+        mk_k=mk_k, wall_offset=offset, l1=l1, height=height,
         runup_law_R_over_D=R_law, paddle_start=wave.t_start, paddle_duration=wave.duration, end_time=end,
     )

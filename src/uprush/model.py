@@ -49,12 +49,12 @@ class Model:
         dx = case.particles.spacing
         self.tank = build_tank(
             dim=case.dim, dx=dx, D=case.tank.depth, H=r.H, h=r.h, beta_deg=case.tank.beach_angle_deg,
-            width=case.tank.width, l1=r.l1, height=r.height, wall_ratio=ph.wall_spacing_ratio,
+            width=case.tank.width, l1=r.l1, height=r.height, wall_ratio=ph.wall_spacing_ratio, wall_offset=r.wall_offset,
             rho0=ph.rho0, c0=r.c0, g=ph.g,
         )
         self.wave = Goring(r.H, case.tank.depth, ph.g, t_start=case.wave.settle_time)
         self._paddle_at = (None, 0.0, 0.0)
-        self.mass = ph.rho0 * dx**self.dim
+        self.mass = self.tank.mass
         beta_w = ph.wall_spacing_ratio
         self.prm = P.pack(
             h=r.h, alpha=wendland_alpha(self.dim, r.h), mass=self.mass,

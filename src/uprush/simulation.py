@@ -136,21 +136,23 @@ class Simulation:
 
     def _check_walls(self):
         """Stop if a fluid particle has crossed a wall: below the floor or beach, behind the
-        paddle, past the back wall or (3-D) outside the side walls.  It crossed since the
+        paddle, past the back wall or (3-D) outside the side walls (the lines of wall
+        particles, ``tank.wall_offset`` outside the nominal walls).  It crossed since the
         previous sample; its position and velocity say where and how fast."""
         m = self.model
         t = m.tank
+        o = t.wall_offset
         x, y, z = m.pos[:, 0], m.pos[:, 1], m.pos[:, 2]
-        out = (z < t.bed(x)) | (x < m.paddle(m.t)[0]) | (x > t.x_end)
+        out = (z < t.wall_bed(x)) | (x < m.paddle(m.t)[0] - o) | (x > t.x_end + o)
         if self.case.dim == 3:
-            out |= (y < 0.0) | (y > t.width)
+            out |= (y < -o) | (y > t.width + o)
         bad = np.flatnonzero(out)
         if bad.size:
             i = bad[np.argmax(np.linalg.norm(m.vel[bad], axis=1))]
             since = self._good[0] if self._good else 0.0
             self._fail("wall crossing", f"{bad.size} fluid particle(s) crossed a wall since t = {since:.4g} s; fastest "
                        f"id {m.ids[i]} at {m.pos[i].round(4).tolist()} with velocity {m.vel[i].round(3).tolist()} m/s "
-                       f"(bed there at z = {float(t.bed(x[i])):.4g} m); raise physics.wall_k_factor or lower time.cfl")
+                       f"(wall particles there at z = {float(t.wall_bed(x[i])):.4g} m); raise physics.wall_k_factor or lower time.cfl")
 
     def _fail(self, quantity, detail):
         m = self.model

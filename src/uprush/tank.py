@@ -19,10 +19,13 @@ Rules for the sizes not given by the case:
 * z_top = D + 1.5 R + 4 dx, with R from the run-up law (Eq. 18) for non-breaking
   waves (``expected_runup``), so the run-up cannot overtop the beach.
 
-Fluid particles sit on a square lattice of spacing dx, half a spacing from every
-wall, with hydrostatic density; wall particles (Monaghan & Kajtar 2009) are laid
-at spacing dx / beta_w along floor, beach, back wall, piston and, in 3-D, the two
-side walls.  Walls that meet at a corner are continued 2h past it (the piston
+Fluid particles sit on a lattice of spacing dx across and, in the vertical, the
+layers of a settled Tait column (``hydrostatic_column``), half a spacing from every
+nominal wall; wall particles (Monaghan & Kajtar 2009) are
+laid at spacing dx / beta_w along floor, beach, back wall, piston and, in 3-D, the
+two side walls, ``wall_offset`` outside the nominal walls: the repulsive force holds
+the water that far plus dx/2 off the wall particles (``boundary.equilibrium_gap``),
+so the settled water fills the nominal tank (depth D, shoreline at x_s).  Walls that meet at a corner are continued 2h past it (the piston
 below the floor, the floor and beach beyond the side walls, the side walls
 below the bed), so a fluid particle in a corner feels a full wall on each side.
 """
@@ -73,6 +76,28 @@ def auto_height(H: float, D: float, beta_deg: float, dx: float) -> float:
     return D + 1.5 * expected_runup(H / D, beta_deg) * D + 4.0 * dx
 
 
+def hydrostatic_column(D: float, n_layers: int, rho0: float, b: float, g: float):
+    """Layer heights z_k, densities rho_k and the mass per unit area of one layer of a Tait
+    column in equilibrium that fills the depth D exactly with n equal-mass layers.
+
+    With M the mass per unit area counted from the bed, the pressure is the weight above,
+    p(M) = g (M_tot - M), and dz/dM = 1/rho(p), rho = rho0 u^(1/7), u = 1 + p/B, so
+
+        z(M) = 7 B / (6 g rho0) (u(0)^(6/7) - u(M)^(6/7)).
+
+    z(M_tot) = D gives u(0) = (1 + 6 g rho0 D / (7 B))^(7/6); layer k is centred on the
+    mass M_k = (k + 1/2) M_tot / n.  Particles of equal mass on these layers start in
+    equilibrium: they neither settle nor leave the water surface below D (a uniform
+    lattice with hydrostatic densities would be compressed by rho/rho0 - 1 ~ g D / (7 c0^2)).
+    """
+    c = 7.0 * b / (6.0 * g * rho0)
+    u0 = (1.0 + D / c) ** (7.0 / 6.0)
+    m_tot = b * (u0 - 1.0) / g
+    mk = (np.arange(n_layers) + 0.5) * m_tot / n_layers
+    u = 1.0 + g * (m_tot - mk) / b
+    return c * (u0 ** (6.0 / 7.0) - u ** (6.0 / 7.0)), rho0 * u ** (1.0 / 7.0), m_tot / n_layers
+
+
 @dataclass
 class Tank:
     """Geometry and initial particles of the tank."""
@@ -85,6 +110,8 @@ class Tank:
     l1: float
     height: float
     x_piston: float
+    wall_offset: float
+    mass: float  # of one fluid particle (kg; kg/m in 2-D)
     fluid_pos: np.ndarray
     fluid_rho: np.ndarray
     wall_pos: np.ndarray
@@ -114,6 +141,11 @@ class Tank:
         """Bed elevation z_b(x)."""
         return np.maximum(0.0, (np.asarray(x) - self.x_toe) * self.tan_beta)
 
+    def wall_bed(self, x):
+        """Elevation of the line of floor and beach wall particles (the bed moved ``wall_offset`` outward)."""
+        o = self.wall_offset
+        return np.maximum(-o, (np.asarray(x) - self.x_toe) * self.tan_beta - o / np.cos(np.radians(self.beta_deg)))
+
     @property
     def bounds(self):
         """Box (lo, hi) that holds every wall particle (and so every fluid particle)."""
@@ -138,18 +170,19 @@ def _lift(xz, ys):
     return out
 
 
-def _extrude(xz, dim, width, ds, overhang=0.0):
-    """Lift x-z points to 3-D: y = 0 in 2-D; in 3-D rows at spacing ds over 0..W, continued ``overhang`` beyond."""
+def _extrude(xz, dim, y0, y1, ds, overhang=0.0):
+    """Lift x-z points to 3-D: y = 0 in 2-D; in 3-D rows at spacing ds over y0..y1, continued ``overhang`` beyond."""
     if dim == 2:
         return _lift(xz, np.zeros(1))
-    ny = max(1, int(np.ceil(width / ds - 1e-9)))
-    ys = np.linspace(0.0, width, ny + 1)
+    ny = max(1, int(np.ceil((y1 - y0) / ds - 1e-9)))
+    ys = np.linspace(y0, y1, ny + 1)
     extra = ds * np.arange(1, int(np.ceil(overhang / ds - 1e-9)) + 1)
-    return _lift(xz, np.concatenate([-extra[::-1], ys, width + extra]))
+    return _lift(xz, np.concatenate([y0 - extra[::-1], ys, y1 + extra]))
 
 
 def build_tank(
-    *, dim, dx, D, H, beta_deg, h, width=0.4, l1=None, height=None, wall_ratio=1.0, rho0=1000.0, c0, g=9.81
+    *, dim, dx, D, H, beta_deg, h, width=0.4, l1=None, height=None, wall_ratio=1.0, wall_offset=0.0, rho0=1000.0,
+    c0, g=9.81,
 ) -> Tank:
     """Lay out walls and fluid for the case (see the module docstring for the rules)."""
     if l1 is None:
@@ -165,39 +198,44 @@ def build_tank(
     ds = dx / wall_ratio
     below = ds * np.ceil(reach / ds - 1e-9)
 
-    floor = _segment((0.0, 0.0), (xt, 0.0), ds)
-    beach = _segment((xt, 0.0), (xe, height), ds)[1:]
-    back = _segment((0.0, 0.0), (0.0, height), ds)[1:]
-    zp = ds * np.arange(-round(below / ds), int(np.ceil(height / ds - 1e-9)) + 1)
-    zp = zp[zp != 0.0]  # the floor has the particle at z = 0
-    piston = np.column_stack([np.full(len(zp), xp), zp])
-    fixed = [_extrude(np.vstack([floor, beach, back]), dim, width, ds, overhang=reach)]
+    # wall lines: the nominal floor, beach, back wall, piston and side walls moved o outward
+    o = wall_offset
+    cb, sb = np.cos(np.radians(beta_deg)), np.sin(np.radians(beta_deg))
+    xc = xt + o * (1.0 / cb - 1.0) / tb  # where the moved floor and beach meet
+    floor = _segment((-o, -o), (xc, -o), ds)
+    beach = _segment((xc, -o), (xe + o * sb, height - o * cb), ds)[1:]
+    back = _segment((-o, -o), (-o, height), ds)[1:]
+    zp = -o + ds * np.arange(-round(below / ds), int(np.ceil((height + o) / ds - 1e-9)) + 1)
+    zp = zp[zp != -o]  # the floor has the particle at z = -o
+    piston = np.column_stack([np.full(len(zp), xp - o), zp])
+    fixed = [_extrude(np.vstack([floor, beach, back]), dim, -o, width + o, ds, overhang=reach)]
     if dim == 3:
-        # side walls: a grid over the tank's x-z section, down to 2h below the bed, at y = 0 and y = W
-        nxs = int(np.ceil(xe / ds))
-        zs = np.arange(-below, height + 0.5 * ds, ds)
-        gx, gz = np.meshgrid(np.linspace(0, xe, nxs + 1), zs, indexing="ij")
+        # side walls: a grid over the tank's x-z section, down to 2h below the bed, at y = -o and y = W + o
+        x0, x1 = -o, xe + o * sb
+        nxs = int(np.ceil((x1 - x0) / ds))
+        zs = np.arange(-o - below, height + 0.5 * ds, ds)
+        gx, gz = np.meshgrid(np.linspace(x0, x1, nxs + 1), zs, indexing="ij")
         gx, gz = gx.ravel(), gz.ravel()
-        bed = np.maximum(0.0, (gx - xt) * tb)
+        bed = np.maximum(-o, (gx - xt) * tb - o / cb)
         keep = (gz > bed - reach) & (np.abs(gz - bed) > 0.5 * ds)
-        for y in (0.0, width):
+        for y in (-o, width + o):
             fixed.append(np.column_stack([gx[keep], np.full(keep.sum(), y), gz[keep]]))
-    piston3 = _extrude(piston, dim, width, ds)
+    piston3 = _extrude(piston, dim, -o, width + o, ds)
     wall_pos = np.vstack(fixed + [piston3])
     is_piston = np.zeros(len(wall_pos), dtype=bool)
     is_piston[-len(piston3):] = True
 
-    # fluid lattice
+    # fluid lattice: columns dx apart, layers of the settled column
+    b = eos.tait_b(rho0, c0)
+    zs, rhos, layer_mass = hydrostatic_column(D, max(1, round(D / dx)), rho0, b, g)
     xs = xp + 0.5 * dx + dx * np.arange(int(np.ceil((xe - xp) / dx)))
-    zs = 0.5 * dx + dx * np.arange(int(np.floor(D / dx)))
-    X, Z = np.meshgrid(xs, zs, indexing="ij")
-    X, Z = X.ravel(), Z.ravel()
-    cb, sb = np.cos(np.radians(beta_deg)), np.sin(np.radians(beta_deg))
+    X, L = np.meshgrid(xs, np.arange(len(zs)), indexing="ij")
+    X, L = X.ravel(), L.ravel()
+    Z = zs[L]
     above_beach = (X <= xt) | (Z * cb - (X - xt) * sb >= 0.5 * dx - 1e-12)
-    keep = above_beach & (Z < D)
-    xz = np.column_stack([X[keep], Z[keep]])
+    xz = np.column_stack([X[above_beach], Z[above_beach]])
     ys = np.zeros(1) if dim == 2 else 0.5 * dx + dx * np.arange(int(np.floor(width / dx)))
     fluid = _lift(xz, ys)
-    b = eos.tait_b(rho0, c0)
-    rho = eos.density(rho0 * g * (D - fluid[:, 2]), rho0, b)
-    return Tank(dim, dx, D, beta_deg, width, float(l1), float(height), xp, fluid, rho, wall_pos, is_piston)
+    rho = np.tile(rhos[L[above_beach]], len(ys))
+    return Tank(dim, dx, D, beta_deg, width, float(l1), float(height), xp, float(o), layer_mass * dx ** (dim - 1),
+                fluid, rho, wall_pos, is_piston)

@@ -1,0 +1,51 @@
+"""Initial state and wall placement against first principles: a settled Tait column, the MK equilibrium gap."""
+
+import numpy as np
+import pytest
+from scipy.integrate import quad
+
+from uprush import boundary, case, eos
+from uprush.model import Model
+from uprush.tank import hydrostatic_column
+
+
+def test_hydrostatic_column_is_the_settled_tait_column():
+    """Layer heights integrate dz/dM = 1/rho(p(M)) with p = g x (mass above), the column fills D exactly,
+    and each layer's density is the Tait density of the weight above it."""
+    D, n, rho0, c0, g = 0.4, 20, 1000.0, 20.0, 9.81
+    b = eos.tait_b(rho0, c0)
+    z, rho, m = hydrostatic_column(D, n, rho0, b, g)
+    m_tot = n * m
+
+    def height(M):
+        return quad(lambda s: 1.0 / eos.density(g * (m_tot - s), rho0, b), 0.0, M, epsabs=1e-14)[0]
+
+    mk = (np.arange(n) + 0.5) * m
+    assert z == pytest.approx([height(M) for M in mk], rel=1e-10)
+    assert height(m_tot) == pytest.approx(D, rel=1e-10)
+    assert rho == pytest.approx(eos.density(g * (m_tot - mk), rho0, b), rel=1e-12)
+    assert m > rho0 * D / n  # compressed water: more mass than rho0 D per unit area
+
+
+def test_equilibrium_gap_balances_the_wall_force():
+    """At the gap the MK force per unit K is the hydrostatic one divided by the K factor."""
+    dx, h = 0.02, 0.026
+    for dim in (2, 3):
+        s_half = boundary.wall_support(0.5 * dx, dim, dx, h, 2.0)
+        for factor in (2.0, 3.0):
+            z = boundary.equilibrium_gap(dim, dx, h, 2.0, factor)
+            assert 0.5 * dx < z < 2.0 * h
+            assert boundary.wall_support(z, dim, dx, h, 2.0) == pytest.approx(s_half / factor, rel=1e-8)
+        assert boundary.equilibrium_gap(dim, dx, h, 2.0, 1.0) == 0.5 * dx
+
+
+def test_walls_lie_the_gap_outside_the_nominal_tank():
+    """Floor particles at z = -offset, the fluid's bottom layer half a spacing above the nominal floor."""
+    m = Model(case.load("demo"))
+    t = m.tank
+    o = m.resolved.wall_offset
+    assert o == pytest.approx(boundary.equilibrium_gap(2, t.dx, m.resolved.h, 2.0, 2.0) - 0.5 * t.dx, rel=1e-12)
+    floor = m.wpos[(m.wpos[:, 0] > t.x_piston) & (m.wpos[:, 0] < t.x_toe)]
+    assert floor[:, 2] == pytest.approx(-o, abs=1e-12)
+    flat = m.pos[:, 0] < t.x_toe
+    assert m.pos[flat, 2].min() == pytest.approx(0.5 * t.dx, rel=1e-2)

@@ -100,6 +100,24 @@ def test_rerun_skips_finished_cases_and_status_shows_them(four, on_cluster):
     assert res.exit_code == 0 and "4 done, 0 running, 0 failed, 0 pending" in res.output
 
 
+def test_only_runs_the_chosen_cases(four, one_by_one, tmp_path):
+    """--only PATTERN runs the matching cases (the same numbers); the table lists the rest as pending."""
+    label = sorted(one_by_one)[0]
+    out = tmp_path / "s"
+    res = CliRunner().invoke(app, ["study", str(four), "--out", str(out), "--no-progress", "--workers", "1",
+                                   "--only", label])
+    assert res.exit_code == 0, res.output
+    assert "4 case(s), 1 chosen by --only, 0 done already, 1 to run" in res.output
+    import pandas as pd
+
+    df = pd.read_parquet(out / "table.parquet").set_index("label")
+    assert df.loc[label, "status"] == "done" and df.loc[label, "R_over_D"] == one_by_one[label]
+    assert (df.drop(index=label)["status"] == "pending").all()
+    bad = CliRunner().invoke(app, ["study", str(four), "--out", str(tmp_path / "t"), "--only", "nothing*"])
+    assert bad.exit_code == 2 and "--only 'nothing*' matches no case; allowed labels:" in bad.output
+    assert not (tmp_path / "t").exists()  # refused before any work
+
+
 def _running_cases(out: Path) -> list[Path]:
     return [d for d in out.glob("cases/*") if (d / "checkpoint.h5").exists() and not (d / "summary.json").exists()]
 

@@ -179,6 +179,8 @@ def study(
     account: Optional[str] = typer.Option(None, "--account", help="batch account / project"),
     job_script: bool = typer.Option(False, "--job-script", help="print the batch job script --cluster would submit, and stop"),
     checkpoint_every: str = typer.Option("2min", "--checkpoint-every", help="checkpoint interval of each case"),
+    only: Optional[list[str]] = typer.Option(None, "--only", help="run only the cases whose label matches this "
+                                             "shell pattern (repeatable), e.g. 'HD0.*_D0.2'; the table lists all"),
     progress: bool = typer.Option(True, help="show the study progress bar"),
 ):
     """Run a study (a base case and the cases to vary) on dask; finished cases are never re-run."""
@@ -211,12 +213,14 @@ def study(
             _fail(2, str(err))
         spec, where = study_mod.load(name)
         plan = study_mod.plan(spec, dim, where)
+        study_mod.select(plan, only or [])  # a pattern that matches nothing fails before any work
         out = out or Path("runs") / f"{spec.name}-{dim}d"
         study_mod.claim(out, spec, dim, where)
         typer.echo(f"uprush study {spec.name} ({dim}-D) into {out}")
         signal.signal(signal.SIGTERM, signal.default_int_handler)  # a batch system's TERM stops it like Ctrl-C
         try:
-            rows = sweep.run(out, plan, opts, checkpoint_every=checkpoint_every, progress=progress, log=typer.echo)
+            rows = sweep.run(out, plan, opts, checkpoint_every=checkpoint_every, progress=progress, log=typer.echo,
+                             only=only or [])
         except KeyboardInterrupt:
             raise typer.Exit(130) from None
         failed = [r for r in rows if r["status"] == "failed"]

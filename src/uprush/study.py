@@ -31,6 +31,7 @@ their checkpoint.
 
 from __future__ import annotations
 
+import fnmatch
 import hashlib
 import itertools
 import json
@@ -199,6 +200,18 @@ def _override(base: case_mod.Case, settings: dict, name: str) -> case_mod.Case:
 
 
 # -- the results store ---------------------------------------------------------
+
+def select(plan_: Plan, patterns: list[str]) -> list[PlannedCase]:
+    """The planned cases whose label matches any of the shell patterns (all cases without patterns);
+    a pattern that matches no case raises ``StudyError`` listing the labels."""
+    if not patterns:
+        return list(plan_.cases)
+    labels = [p.label for p in plan_.cases]
+    unmatched = [pat for pat in patterns if not fnmatch.filter(labels, pat)]
+    if unmatched:
+        raise StudyError([f"--only {pat!r} matches no case; allowed labels: {', '.join(labels)}" for pat in unmatched])
+    return [p for p in plan_.cases if any(fnmatch.fnmatchcase(p.label, pat) for pat in patterns)]
+
 
 def case_dir(out: Path, p: PlannedCase) -> Path:
     return Path(out) / "cases" / p.key

@@ -134,16 +134,19 @@ def client_for(opts: ClusterOptions):
 
 
 def run(out: Path, plan: study_mod.Plan, opts: ClusterOptions, checkpoint_every: str = "2min", progress=True,
-        log=print):
-    """Run every unfinished case of ``plan`` into the store at ``out``; return the table rows."""
+        log=print, only: list[str] = ()):
+    """Run every unfinished case of ``plan`` (or of those whose label matches a pattern of ``only``)
+    into the store at ``out``; return the table rows of the whole plan."""
     from dask.distributed import as_completed
 
     out = Path(out)
     planned = plan.cases
     for label, why in plan.skipped:
         log(f"  skipped {label}: {why}")
-    todo = [p for p in planned if study_mod.case_status(study_mod.case_dir(out, p)) != "done"]
-    log(f"study: {len(planned)} case(s), {len(planned) - len(todo)} done already, {len(todo)} to run")
+    chosen = study_mod.select(plan, list(only))
+    todo = [p for p in chosen if study_mod.case_status(study_mod.case_dir(out, p)) != "done"]
+    picked = f", {len(chosen)} chosen by --only" if only else ""
+    log(f"study: {len(planned)} case(s){picked}, {len(chosen) - len(todo)} done already, {len(todo)} to run")
     if todo:
         client, what = client_for(opts)
         log(f"  running on {what}; dashboard: {client.dashboard_link or 'off'}")

@@ -19,9 +19,7 @@ def wave_run():
         "tank": {"depth": D, "beach_angle_deg": 20.0, "l1": 14 * D},
         "wave": {"height_ratio": H_OVER_D, "settle_time": 0.3},
         "particles": {"spacing": D / 20},
-        # Known defect: with the default wall spacing ratio 2 a particle leaks through the beach toe
-        # while this D = 0.2 m, dx = 0.01 m tank settles; ratio 3 holds (see the closing note).
-        "physics": {"density_diffusion": True, "wall_spacing_ratio": 3.0},
+        "physics": {"density_diffusion": True},
         "output": {"gauges": gauges, "sample_interval": 0.005, "runup_min_neighbours": 3},
     })
     model = Model(c)

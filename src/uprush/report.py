@@ -38,8 +38,9 @@ from .tank import runup_law  # noqa: E402
 
 DPI = 80
 REST_NOTE = ("R/D is the shoreline particle's height above the nominal depth D (the paper's definition); "
-             "'from rest' measures it from the model's own settled shoreline at the paddle start, which sits "
-             "0.4-0.6 Δ above D (wall gap, free-surface layer): the difference is a resolution error. Both count "
+             "'from rest' measures it from the model's own settled shoreline at the paddle start, a particle "
+             "centre within about 0.3 Δ of D (the walls lie at the MK equilibrium gap outside the nominal tank; "
+             "before uprush 0.2 the water sat 0.3-0.6 Δ above D): the difference is a resolution error. Both count "
              "from the paddle start (runs made before the gauge did so have both recomputed from the 0.01 s samples).")
 FIG5_T_STAR = [18.161, 19.047, 19.932, 20.818, 27.905, 28.791, 29.677, 30.653, 31.499, 32.335]
 

@@ -4,9 +4,10 @@ height above still water (the paper says "y-position"; its vertical axis is z).
 
 Requiring N neighbours excludes spray and single particles left on the beach.
 
-The model's settled shoreline does not sit exactly at z = D: the wall gap and the
-thin free-surface layer lift the water by a fraction of a spacing (0.4-0.6 dx
-measured), and the shoreline particle is a particle centre.  ``rest_referenced``
+The model's settled shoreline does not sit exactly at z = D: the walls lie at the
+equilibrium gap outside the nominal tank (``boundary.equilibrium_gap``), but the
+near-wall layers settle a little and the shoreline particle is a particle centre
+(within about 0.3 dx of D measured).  ``rest_referenced``
 measures the run-up from the shoreline's own height when the paddle starts
 instead, which removes that resolution-dependent offset; the summary reports both.
 """

@@ -21,13 +21,14 @@ Rules for the sizes not given by the case:
 
 Fluid particles sit on a lattice of spacing dx across and, in the vertical, the
 layers of a settled Tait column (``hydrostatic_column``), half a spacing from every
-nominal wall; wall particles (Monaghan & Kajtar 2009) are
-laid at spacing dx / beta_w along floor, beach, back wall, piston and, in 3-D, the
-two side walls, ``wall_offset`` outside the nominal walls: the repulsive force holds
-the water that far plus dx/2 off the wall particles (``boundary.equilibrium_gap``),
-so the settled water fills the nominal tank (depth D, shoreline at x_s).  Walls that meet at a corner are continued 2h past it (the piston
-below the floor, the floor and beach beyond the side walls, the side walls
-below the bed), so a fluid particle in a corner feels a full wall on each side.
+nominal wall.  Wall particles (Monaghan & Kajtar 2009) are laid at spacing
+dx / beta_w along floor, beach, back wall, piston and, in 3-D, the two side walls,
+``wall_offset`` outside the nominal walls: the repulsive force holds the water that
+far plus dx/2 off the wall particles (``boundary.equilibrium_gap``), so the settled
+water fills the nominal tank (depth D, shoreline at x_s).  Walls that meet at a
+corner are continued 2h past it (the piston below the floor, the floor and beach
+beyond the side walls, the side walls below the bed), so a fluid particle in a
+corner feels a full wall on each side.
 """
 
 from dataclasses import dataclass
@@ -87,8 +88,9 @@ def hydrostatic_column(D: float, n_layers: int, rho0: float, b: float, g: float)
 
     z(M_tot) = D gives u(0) = (1 + 6 g rho0 D / (7 B))^(7/6); layer k is centred on the
     mass M_k = (k + 1/2) M_tot / n.  Particles of equal mass on these layers start in
-    equilibrium: they neither settle nor leave the water surface below D (a uniform
-    lattice with hydrostatic densities would be compressed by rho/rho0 - 1 ~ g D / (7 c0^2)).
+    equilibrium: they neither settle nor leave the water surface below D (a square
+    lattice with hydrostatic densities holds particles of volume m/rho < dx^d and
+    settles by the mean compression, about g D / (2 c0^2) of D).
     """
     c = 7.0 * b / (6.0 * g * rho0)
     u0 = (1.0 + D / c) ** (7.0 / 6.0)

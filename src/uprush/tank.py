@@ -100,6 +100,13 @@ def hydrostatic_column(D: float, n_layers: int, rho0: float, b: float, g: float)
     return c * (u0 ** (6.0 / 7.0) - u ** (6.0 / 7.0)), rho0 * u ** (1.0 / 7.0), m_tot / n_layers
 
 
+def bed_line(x, x_toe: float, beta_deg: float, offset: float = 0.0):
+    """Elevation of the floor-and-beach line moved ``offset`` outward (normal to each part):
+    max(-offset, (x - x_toe) tan(beta) - offset / cos(beta)); offset 0 is the nominal bed."""
+    b = np.radians(beta_deg)
+    return np.maximum(-offset, (np.asarray(x) - x_toe) * np.tan(b) - offset / np.cos(b))
+
+
 @dataclass
 class Tank:
     """Geometry and initial particles of the tank."""
@@ -141,12 +148,11 @@ class Tank:
 
     def bed(self, x):
         """Bed elevation z_b(x)."""
-        return np.maximum(0.0, (np.asarray(x) - self.x_toe) * self.tan_beta)
+        return bed_line(x, self.x_toe, self.beta_deg)
 
     def wall_bed(self, x):
         """Elevation of the line of floor and beach wall particles (the bed moved ``wall_offset`` outward)."""
-        o = self.wall_offset
-        return np.maximum(-o, (np.asarray(x) - self.x_toe) * self.tan_beta - o / np.cos(np.radians(self.beta_deg)))
+        return bed_line(x, self.x_toe, self.beta_deg, self.wall_offset)
 
     @property
     def bounds(self):
@@ -218,7 +224,7 @@ def build_tank(
         zs = np.arange(-o - below, height + 0.5 * ds, ds)
         gx, gz = np.meshgrid(np.linspace(x0, x1, nxs + 1), zs, indexing="ij")
         gx, gz = gx.ravel(), gz.ravel()
-        bed = np.maximum(-o, (gx - xt) * tb - o / cb)
+        bed = bed_line(gx, xt, beta_deg, o)
         keep = (gz > bed - reach) & (np.abs(gz - bed) > 0.5 * ds)
         for y in (-o, width + o):
             fixed.append(np.column_stack([gx[keep], np.full(keep.sum(), y), gz[keep]]))

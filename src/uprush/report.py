@@ -31,7 +31,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from . import __version__, output, validation  # noqa: E402
+from . import __version__, output, richardson, validation  # noqa: E402
 from . import study as study_mod  # noqa: E402
 from .breaking import runup_breaking_limit, washback_limit  # noqa: E402
 from .tank import runup_law  # noqa: E402
@@ -134,11 +134,20 @@ def convergence(s: _Study, out: Path, vfolder) -> str:
         md += ["", f"R/D changes by **{change:.2f} %** ({change_rest:.2f} % from rest) between the two finest levels "
                f"(Δ = {rows[-2]['spacing_m']:g} and {rows[-1]['spacing_m']:g} m; acceptance < 3 %). Wall time is this "
                "run's machine, the paper's a Tesla M2075 GPU; particle counts include wall particles.", "", REST_NOTE]
+    ext = richardson.extrapolate([r["spacing_m"] for r in rows], [r["R_over_D"] for r in rows])
+    if len(rows) >= 3:
+        md += ["", (f"Richardson extrapolation of the three finest levels (Celik et al. 2008): apparent order "
+                    f"**p = {ext.order:.2f}**, R/D(Δ → 0) = **{ext.value:.4f}**, grid convergence index of the finest "
+                    f"level {100 * ext.gci_fine:.1f} %.") if ext else
+               "Richardson extrapolation of the three finest levels: none, the results oscillate or fit no "
+               "order in [0.1, 10] (not in the asymptotic range)."]
     fig, ax = plt.subplots(figsize=(5, 3.5))
     ax.plot([r["spacing_m"] for r in rows], [r["R_over_D"] for r in rows], "o-", label=f"uprush {s.tag}")
     pr = [(r["spacing_m"], r.get("paper_R_over_D")) for r in rows if r.get("paper_R_over_D")]
     if pr:
         ax.plot(*zip(*pr), "s--", mfc="none", label="Shadloo et al. (3-D)")
+    if len(rows) >= 3 and ext:
+        ax.plot([0.0], [ext.value], "k*", label=f"Richardson, p = {ext.order:.2f}")
     ax.set_xlabel("particle spacing Δ (m)")
     ax.set_ylabel("R/D")
     ax.invert_xaxis()

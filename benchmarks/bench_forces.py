@@ -1,12 +1,14 @@
 """Throughput of the 3-D `paper-nonbreaking` tank: particle-steps/s and pair interactions/s.
 
     python benchmarks/bench_forces.py [--steps 20] [--models artificial sps laminar] [--threads 1 2]
+                                      [--walls monaghan-kajtar adami]
 
-For each viscosity model and thread count: build the tank, take a few warm-up
+For each wall model, viscosity model and thread count: build the tank, take a few warm-up
 steps (compilation), then time a fixed number of predictor-corrector steps (two
 force evaluations each).  Particle-steps count fluid + wall particles, as the
 PySPH peer figures do.  Pair interactions count fluid-fluid and fluid-wall pairs
-within 2h per force evaluation.  Also prints wall-clock seconds per simulated
+within 2h per force evaluation (Adami walls: also the wall-fluid pairs of the wall
+pressure pass).  Also prints wall-clock seconds per simulated
 second and peak memory (RSS) per particle.
 
 The tank starts at rest, where a Verlet list would last for ever; the benchmark
@@ -36,9 +38,9 @@ def wall_pairs(m):
     return int((r2 < 4.0 * m.resolved.h**2).sum())
 
 
-def bench(model_name, threads, steps, name):
+def bench(model_name, threads, steps, name, walls):
     numba.set_num_threads(threads)
-    c = case.apply_overrides(case.load(name), [f'physics.viscosity="{model_name}"'])
+    c = case.apply_overrides(case.load(name), [f'physics.viscosity="{model_name}"', f'physics.walls="{walls}"'])
     m = Model(c)
     for _ in range(2):
         m.step(m.stable_dt())
@@ -53,10 +55,10 @@ def bench(model_name, threads, steps, name):
         m.step(m.stable_dt())
     el = time.perf_counter() - t0
     n = m.n_fluid + m.n_wall
-    pairs = int(m.nnb.sum()) + wall_pairs(m)
+    pairs = int(m.nnb.sum()) + wall_pairs(m) * (2 if m.adami else 1)
     rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
     print(
-        f"{model_name:10s} threads={threads}  particles={n} ({m.n_fluid} fluid + {m.n_wall} wall)  "
+        f"{walls:15s} {model_name:10s} threads={threads}  particles={n} ({m.n_fluid} fluid + {m.n_wall} wall)  "
         f"{el / steps * 1e3:7.1f} ms/step  {n * steps / el / 1e6:6.3f} M particle-steps/s  "
         f"{2 * pairs * steps / el / 1e6:6.1f} M pair-interactions/s  "
         f"{el / steps / dt_wave:7.0f} s wall per simulated s  {steps / max(m.rebuilds - builds, 1):4.1f} steps per list  "
@@ -71,10 +73,12 @@ def main():
     ap.add_argument("--steps", type=int, default=20)
     ap.add_argument("--models", nargs="+", default=["artificial", "laminar", "sps"])
     ap.add_argument("--threads", nargs="+", type=int, default=[1, 2])
+    ap.add_argument("--walls", nargs="+", default=["monaghan-kajtar"], choices=["monaghan-kajtar", "adami"])
     a = ap.parse_args()
-    for mod in a.models:
-        for th in a.threads:
-            bench(mod, th, a.steps, a.case)
+    for walls in a.walls:
+        for mod in a.models:
+            for th in a.threads:
+                bench(mod, th, a.steps, a.case, walls)
 
 
 if __name__ == "__main__":

@@ -8,18 +8,18 @@ from uprush.model import Model
 from uprush.simulation import Simulation
 
 
-@pytest.fixture(scope="module")
-def settled():
-    c = case.apply_overrides(case.load("still-water"), ["time.end_time=1.5"])
+@pytest.fixture(scope="module", params=["monaghan-kajtar", "adami"])
+def settled(request):
+    c = case.apply_overrides(case.load("still-water"), ["time.end_time=1.5", f"physics.walls={request.param}"])
     model = Model(c)
     mass0 = model.mass * model.n_fluid
     Simulation(model).run()
     return model, mass0
 
 
-@pytest.mark.xfail(reason="known defect: the bottom (wall) layer ~6 % (worst 10 %) below hydrostatic, and the "
-                   "two layers above it squeezed by the wall-truncated kernel, so the column settles ~0.17 dx and the "
-                   "layers 3-4 dx under the surface read 5-8 % low; layers 3-12 are within 2 %", strict=False)
+@pytest.mark.xfail(reason="known defect, both wall models (Fourtakas diffusion, 1.5 s): the layers 2-4 dx under the "
+                   "surface read 3-8 % low (on Adami walls the surface layer sinks 0.2 dx); the bottom layer is "
+                   "+4 % (max +6 %) on MK walls and +1.7 % (max +2.5 %) on Adami walls", strict=False)
 def test_hydrostatic_pressure(settled):
     """p within 3 % of rho0 g (D - z) below the top two layers, in the constant-depth section."""
     model, _ = settled
@@ -33,15 +33,19 @@ def test_hydrostatic_pressure(settled):
     assert err.max() < 0.03, f"worst relative error {err.max():.3f}"
 
 
-@pytest.mark.xfail(reason="known defect: residual settling noise ~0.07 m/s after 1.5 s", strict=False)
 def test_water_at_rest(settled):
+    """Every particle slower than 0.05 m/s after 1.5 s (Adami walls: 0.02 m/s measured)."""
     model, _ = settled
-    assert np.sqrt((model.vel**2).sum(axis=1)).max() < 0.05
+    vmax = np.sqrt((model.vel**2).sum(axis=1)).max()
+    if model.case.physics.walls == "monaghan-kajtar" and vmax >= 0.05:
+        pytest.xfail(f"known defect: MK walls leave settling noise, |v| max {vmax:.3f} m/s after 1.5 s")
+    assert vmax < 0.05
 
 
 def test_bottom_layer_settles_half_a_spacing_above_the_floor(settled):
-    """The walls lie the MK equilibrium gap outside the nominal floor, so the settled bottom layer sits
-    where the lattice put it, dx/2 above the nominal floor (within 0.1 dx; 0.82 dx without the offset)."""
+    """The settled bottom layer sits where the lattice put it, dx/2 above the nominal floor (within 0.1 dx):
+    MK walls lie the equilibrium gap outside the nominal floor (without that offset: 0.82 dx), and the first
+    Adami layer dx/2 below it, where the extrapolated wall pressure holds the water."""
     model, _ = settled
     dx = model.case.particles.spacing
     flat = (model.pos[:, 0] > model.tank.x_piston + 4 * dx) & (model.pos[:, 0] < model.tank.x_toe - 4 * dx)

@@ -52,10 +52,17 @@ from .kernels import boundary_kernel
 
 
 @nb.njit(inline="always", cache=True)
-def monaghan_kajtar(dx, dy, dz, r2, r, prm):
-    """Acceleration of a fluid particle from one wall particle at offset (dx, dy, dz)."""
+def monaghan_kajtar(dx, dy, dz, r2, r, F, pri, prw, prm):
+    """Acceleration of a fluid particle from one wall particle at offset (dx, dy, dz); the same
+    signature as ``wall_pressure.pressure_force`` (F, p_i/rho_i^2 and p_w/rho_w^2 are unused here)."""
     s = prm[P.MK_K] * boundary_kernel(r, prm[P.H]) / r2
     return s * dx, s * dy, s * dz
+
+
+@nb.njit(inline="always", cache=True)
+def no_continuity(F, vr, prm):
+    """MK walls carry no density: they add nothing to the continuity equation."""
+    return 0.0
 
 
 def hydrostatic_k(dim: int, dx: float, h: float, beta_w: float, depth: float, g: float, rho0: float, b: float) -> float:

@@ -56,12 +56,20 @@ class PhysicsSpec(_Section):
     alpha: float = Field(0.01, ge=0.0, le=1.0, description="artificial-viscosity coefficient")
     smagorinsky: float = Field(0.12, ge=0.0, le=1.0, description="Smagorinsky constant Cs")
     blin: float = Field(6.6e-4, ge=0.0, le=1.0, description="isotropic SPS constant C_I")
-    density_diffusion: bool = Field(False, description="Molteni-Colagrossi delta-SPH term")
+    density_diffusion: bool = Field(False, description="delta-SPH density diffusion (form: diffusion_form)")
+    diffusion_form: Literal["fourtakas", "molteni-colagrossi"] = Field(
+        "fourtakas", description="density-diffusion term: Fourtakas et al. (2019, hydrostatic part removed) or "
+        "Molteni-Colagrossi (2009)",
+    )
     delta: float = Field(0.1, ge=0.0, le=1.0, description="density-diffusion coefficient")
     rho0: float = Field(1000.0, gt=0.0, description="reference density (kg/m^3)")
     g: float = Field(9.81, gt=0.0, description="gravity (m/s^2)")
     c0: Optional[float] = Field(None, gt=0.0, description="sound speed (m/s); default c0_factor x u_ref")
     c0_factor: float = Field(10.0, ge=3.0, le=100.0, description="c0 / largest expected speed")
+    walls: Literal["monaghan-kajtar", "adami"] = Field(
+        "monaghan-kajtar", description="wall model: the paper's Monaghan-Kajtar repulsive sheet, or Adami et al. "
+        "(2012) ghost layers whose pressure continues the fluid's (wall_pressure); the wall_* settings below are MK only",
+    )
     wall_spacing_ratio: float = Field(2.0, ge=1.0, le=4.0, description="dx / wall-particle spacing")
     wall_k_factor: Optional[float] = Field(
         None, gt=0.0, le=100.0,
@@ -322,8 +330,11 @@ def wall_k_factor(case: Case) -> float:
 
 def wall_k(case: Case, u_ref: float, c0: float) -> tuple[float, float]:
     """(K, wall offset): K = hydrostatic K x max(wall_k_factor, 1 + u_ref^2 / (2 g D) if dynamic); the
-    offset is how far outside the nominal walls the wall particles go (0 without ``physics.wall_offset``)."""
+    offset is how far outside the nominal walls the wall particles go (0 without ``physics.wall_offset``).
+    Adami walls: (0, dx/2), their first layer sits half a spacing outside the nominal walls."""
     ph, dx = case.physics, case.particles.spacing
+    if ph.walls == "adami":
+        return 0.0, 0.5 * dx
     h, D = case.particles.h_factor * dx, case.tank.depth
     factor = max(wall_k_factor(case), 1.0 + u_ref**2 / (2.0 * ph.g * D) if ph.wall_k_dynamic else 0.0)
     k = hydrostatic_k(case.dim, dx, h, ph.wall_spacing_ratio, D, ph.g, ph.rho0, tait_b(ph.rho0, c0)) * factor

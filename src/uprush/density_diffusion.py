@@ -1,10 +1,18 @@
-"""Density diffusion (delta-SPH) of Molteni & Colagrossi (2009).
+"""Density diffusion (delta-SPH) added to the continuity equation to damp high-frequency pressure noise.
 
-    D_i = delta h c0 sum_j (m_j / rho_j) 2 (rho_i - rho_j) (r_ij . grad_i W_ij) / (r_ij^2 + eta^2),
+Molteni & Colagrossi (2009), a Brookshaw Laplacian of density:
 
-a Brookshaw Laplacian of density added to the continuity equation to damp
-high-frequency pressure noise.  Off by default (Shadloo et al. used none);
-``none`` below is the compiled stand-in that costs nothing.
+    D_i = delta h c0 sum_j (m_j / rho_j) 2 (rho_i - rho_j) (r_ij . grad_i W_ij) / (r_ij^2 + eta^2),  eta^2 = 0.01 h^2.
+
+In still water it diffuses the hydrostatic density gradient wherever the kernel is
+truncated (at the bed and the surface), so the bottom layer loses density (measured
+-6 % in pressure).  Fourtakas et al. (2019, Comput. Fluids 190, 346) diffuse only the
+dynamic part, replacing rho_i - rho_j by
+
+    (rho_i - rho_j) - (rho^H_i - rho^H_j),   rho^H_j - rho^H_i = rho0 [(1 + rho0 g z_ij / B)^(1/gamma) - 1],
+
+z_ij = z_i - z_j, which vanishes for a fluid at hydrostatic rest.  Off by default
+(Shadloo et al. used none); ``none`` below is the compiled stand-in that costs nothing.
 """
 
 import numba as nb
@@ -13,13 +21,25 @@ from . import params as P
 
 
 @nb.njit(inline="always", cache=True)
-def molteni_colagrossi(r2, F, rho_i, rho_j, m_j, prm):
+def molteni_colagrossi(r2, dz, F, rho_i, rho_j, m_j, prm):
     """Molteni-Colagrossi diffusive flux of pair (i, j)."""
     h = prm[P.H]
     return prm[P.DELTA] * h * prm[P.C0] * (m_j / rho_j) * 2.0 * (rho_i - rho_j) * F * r2 / (r2 + 0.01 * h * h)
 
 
 @nb.njit(inline="always", cache=True)
-def none(r2, F, rho_i, rho_j, m_j, prm):
+def fourtakas(r2, dz, F, rho_i, rho_j, m_j, prm):
+    """Fourtakas diffusive flux of pair (i, j): Molteni-Colagrossi on the density less its hydrostatic part."""
+    h = prm[P.H]
+    rho0 = prm[P.RHO0]
+    dyn = rho_i - rho_j + rho0 * ((1.0 - rho0 * prm[P.GZ] * dz / prm[P.TAIT_B]) ** (1.0 / 7.0) - 1.0)
+    return prm[P.DELTA] * h * prm[P.C0] * (m_j / rho_j) * 2.0 * dyn * F * r2 / (r2 + 0.01 * h * h)
+
+
+@nb.njit(inline="always", cache=True)
+def none(r2, dz, F, rho_i, rho_j, m_j, prm):
     """No density diffusion."""
     return 0.0
+
+
+FORMS = {"fourtakas": fourtakas, "molteni-colagrossi": molteni_colagrossi}

@@ -18,30 +18,37 @@ import functools
 
 import numba as nb
 
-from . import boundary, density_diffusion, viscosity
+from . import boundary, density_diffusion, viscosity, wall_pressure
 from . import params as P
 from .kernels import wendland_f
 
 VISCOSITY = {"artificial": viscosity.artificial, "laminar": viscosity.laminar, "sps": viscosity.sps}
 # Wall particles carry no SPS stress: against walls the SPS model uses the laminar term.
 WALL_VISCOSITY = {"artificial": viscosity.artificial, "laminar": viscosity.laminar, "sps": viscosity.laminar}
+# wall models: (force on a fluid particle from one wall particle, wall term of the continuity equation)
+WALLS = {
+    "monaghan-kajtar": (boundary.monaghan_kajtar, boundary.no_continuity),
+    "adami": (wall_pressure.pressure_force, wall_pressure.continuity),
+}
 
 
 @functools.cache
-def build_rates(model: str, diffusion: bool):
-    """Compile the rate loop for viscosity ``model`` with or without density diffusion.
+def build_rates(model: str, diffusion: str | None, walls: str = "monaghan-kajtar"):
+    """Compile the rate loop for viscosity ``model``, density diffusion of form ``diffusion`` (None: off)
+    and wall model ``walls``.
 
     The returned function fills ``drho``, ``acc`` (gravity included) and ``nnb``
     (fluid neighbours within 2h) for the fluid particles, given the fluid and wall
-    arrays and the fluid-fluid and fluid-wall Verlet lists (``neighbours.neighbour_list``).
+    arrays and the fluid-fluid and fluid-wall Verlet lists (``neighbours.neighbour_list``);
+    ``pr`` is p/rho^2 of the fluid and ``wpr`` that of the wall particles (read by the Adami wall only).
     """
     visc = VISCOSITY[model]
     wall_visc = WALL_VISCOSITY[model]
-    diff = density_diffusion.molteni_colagrossi if diffusion else density_diffusion.none
-    wall_force = boundary.monaghan_kajtar
+    diff = density_diffusion.FORMS[diffusion] if diffusion else density_diffusion.none
+    wall_force, wall_continuity = WALLS[walls]
 
     @nb.njit(parallel=True, fastmath=True)
-    def rates(pos, vel, rho, pr, tau, ncount, nidx, wpos, wvel, wcount, widx, prm, drho, acc, nnb):
+    def rates(pos, vel, rho, pr, tau, ncount, nidx, wpos, wvel, wpr, wcount, widx, prm, drho, acc, nnb):
         h = prm[P.H]
         alpha = prm[P.ALPHA]
         m = prm[P.MASS]
@@ -76,7 +83,7 @@ def build_rates(model: str, diffusion: bool):
                 dvy = vyi - vel[j, 1]
                 dvz = vzi - vel[j, 2]
                 rhoj = rho[j]
-                dr += m * F * (dvx * dx + dvy * dy + dvz * dz) + diff(r2, F, rhoi, rhoj, m, prm)
+                dr += m * F * (dvx * dx + dvy * dy + dvz * dz) + diff(r2, dz, F, rhoi, rhoj, m, prm)
                 sp = -m * (pri + pr[j]) * F
                 vx, vy, vz = visc(i, j, dx, dy, dz, r2, F, dvx, dvy, dvz, rhoi, rhoj, m, tau, prm)
                 ax += sp * dx + vx
@@ -93,12 +100,12 @@ def build_rates(model: str, diffusion: bool):
                     continue
                 r = r2**0.5
                 F = wendland_f(r, h, alpha)
-                fx, fy, fz = wall_force(dx, dy, dz, r2, r, prm)
-                vx, vy, vz = wall_visc(
-                    i, k, dx, dy, dz, r2, F,
-                    vxi - wvel[k, 0], vyi - wvel[k, 1], vzi - wvel[k, 2],
-                    rhoi, rhoi, mw, tau, prm,
-                )
+                dvx = vxi - wvel[k, 0]
+                dvy = vyi - wvel[k, 1]
+                dvz = vzi - wvel[k, 2]
+                dr += wall_continuity(F, dvx * dx + dvy * dy + dvz * dz, prm)
+                fx, fy, fz = wall_force(dx, dy, dz, r2, r, F, pri, wpr[k], prm)
+                vx, vy, vz = wall_visc(i, k, dx, dy, dz, r2, F, dvx, dvy, dvz, rhoi, rhoi, mw, tau, prm)
                 ax += fx + vx
                 ay += fy + vy
                 az += fz + vz

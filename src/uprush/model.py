@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import eos
+from . import eos, wall_pressure
 from . import params as P
 from .case import Case, resolve
 from .forces import build_rates
@@ -29,13 +29,14 @@ from .neighbours import CellGrid, bin_particles, max_norm, neighbour_list
 from .tank import build_tank
 from .velocity_gradient import velocity_gradient
 from .viscosity import sps_stress
+from .wall_pressure import extrapolate
 from .wavemaker import Goring
 
 LIST_MARGIN = 1.15  # Verlet-list radius / 2h: the skin 0.15 x 2h lets a list serve several steps
 CELLS_PER_RADIUS = 2  # list radius / cell side: finer cells test fewer candidates per list
 ZERO = np.zeros((1, 3))
 FLUID_ARRAYS = ("pos", "vel", "rho", "ids", "acc", "drho", "nnb", "pos_built")
-WALL_ARRAYS = ("wpos", "wvel", "w_piston", "w_x0", "wpos_built")
+WALL_ARRAYS = ("wpos", "wvel", "wacc", "wpr", "w_piston", "w_x0", "wpos_built")
 
 
 class Model:
@@ -47,23 +48,25 @@ class Model:
         ph = case.physics
         self.dim = case.dim
         dx = case.particles.spacing
+        self.adami = ph.walls == "adami"
+        self.wall_ratio = 1.0 if self.adami else ph.wall_spacing_ratio
         self.tank = build_tank(
             dim=case.dim, dx=dx, D=case.tank.depth, H=r.H, h=r.h, beta_deg=case.tank.beach_angle_deg,
-            width=case.tank.width, l1=r.l1, height=r.height, wall_ratio=ph.wall_spacing_ratio, wall_offset=r.wall_offset,
-            rho0=ph.rho0, c0=r.c0, g=ph.g,
+            width=case.tank.width, l1=r.l1, height=r.height, wall_ratio=self.wall_ratio, wall_offset=r.wall_offset,
+            wall_layers=wall_pressure.n_layers(dx, r.h) if self.adami else 1, rho0=ph.rho0, c0=r.c0, g=ph.g,
         )
         self.wave = Goring(r.H, case.tank.depth, ph.g, t_start=case.wave.settle_time)
         self._paddle_at = (None, 0.0, 0.0)
         self.mass = self.tank.mass
-        beta_w = ph.wall_spacing_ratio
+        beta_w = self.wall_ratio
+        self.b = eos.tait_b(ph.rho0, r.c0)
         self.prm = P.pack(
             h=r.h, alpha=wendland_alpha(self.dim, r.h), mass=self.mass,
             wall_mass=self.mass / beta_w ** (self.dim - 1), c0=r.c0, rho0=ph.rho0,
             nu=ph.nu, alpha_av=ph.alpha, delta=ph.delta, mk_k=r.mk_k / beta_w ** (self.dim - 1),
-            gz=-ph.g, cs_dx2=(ph.smagorinsky * dx) ** 2, ci_dx2=ph.blin * dx * dx,
+            gz=-ph.g, cs_dx2=(ph.smagorinsky * dx) ** 2, ci_dx2=ph.blin * dx * dx, tait_b=self.b,
         )
-        self.b = eos.tait_b(ph.rho0, r.c0)
-        self._rates = build_rates(ph.viscosity, ph.density_diffusion)
+        self._rates = build_rates(ph.viscosity, ph.diffusion_form if ph.density_diffusion else None, ph.walls)
         self.sps = ph.viscosity == "sps"
 
         lo, hi = self.tank.bounds
@@ -81,6 +84,8 @@ class Model:
         self.wvel = np.zeros_like(self.wpos)
         self.w_piston = self.tank.wall_is_piston.copy()
         self.w_x0 = self.wpos[:, 0].copy()  # rest x of each wall particle
+        self.wacc = np.zeros_like(self.wpos)
+        self.wpr = np.zeros(len(self.wpos))  # p / rho^2 of the wall particles (Adami walls)
 
         self.acc = np.zeros((n, 3))
         self.drho = np.zeros(n)
@@ -91,7 +96,7 @@ class Model:
         self.t = 0.0
         self.steps = 0
         self.rebuilds = 0  # Verlet-list builds (diagnostic; not part of the state)
-        self.nlist = self.wlist = (None, None)
+        self.nlist = self.wlist = self.flist = (None, None)
         self._rebuild()
         self.evaluate(self.pos, self.vel, self.rho, self.t)
 
@@ -143,6 +148,8 @@ class Model:
         sel = self.w_piston
         self.wpos[sel, 0] = self.w_x0[sel] + (xp - self.tank.x_piston)
         self.wvel[sel, 0] = up
+        if self.adami:
+            self.wacc[sel, 0] = self.wave.acceleration(t)
 
     @property
     def skin(self) -> float:
@@ -173,6 +180,8 @@ class Model:
         args = (self.grid, self.list_radius)
         self.nlist = neighbour_list(self.pos_built, self.pos_built, self.cstart, *args, True, self.nlist[1])
         self.wlist = neighbour_list(self.pos_built, self.wpos_built, self.wstart, *args, False, self.wlist[1])
+        if self.adami:  # wall-to-fluid pairs, for the wall pressure
+            self.flist = neighbour_list(self.wpos_built, self.pos_built, self.cstart, *args, False, self.flist[1])
         self.rebuilds += 1
 
     # -- physics ----------------------------------------------------------
@@ -200,9 +209,11 @@ class Model:
         if self.sps:
             self.compute_gradient(pos, vel, rho)
             self.nu_t_max = sps_stress(self.grad, rho, self.prm, self.tau)
-        pr = self.pressure(rho) / (rho * rho)
+        p = self.pressure(rho)
+        if self.adami:
+            extrapolate(self.wpos, self.wacc, pos, rho, p, *self.flist, self.prm, self.wpr)
         self._rates(
-            pos, vel, rho, pr, self.tau, *self.nlist, self.wpos, self.wvel, *self.wlist,
+            pos, vel, rho, p / (rho * rho), self.tau, *self.nlist, self.wpos, self.wvel, self.wpr, *self.wlist,
             self.prm, self.drho, self.acc, self.nnb,
         )
 

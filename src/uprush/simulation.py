@@ -148,11 +148,12 @@ class Simulation:
             out |= (y < -o) | (y > t.width + o)
         bad = np.flatnonzero(out)
         if bad.size:
+            hint = "lower time.cfl or raise physics.c0" if m.adami else "raise physics.wall_k_factor or lower time.cfl"
             i = bad[np.argmax(np.linalg.norm(m.vel[bad], axis=1))]
             since = self._good[0] if self._good else 0.0
             self._fail("wall crossing", f"{bad.size} fluid particle(s) crossed a wall since t = {since:.4g} s; fastest "
                        f"id {m.ids[i]} at {m.pos[i].round(4).tolist()} with velocity {m.vel[i].round(3).tolist()} m/s "
-                       f"(wall particles there at z = {float(t.wall_bed(x[i])):.4g} m); raise physics.wall_k_factor or lower time.cfl")
+                       f"(wall particles there at z = {float(t.wall_bed(x[i])):.4g} m); {hint}")
 
     def _fail(self, quantity, detail):
         m = self.model

@@ -188,50 +188,74 @@ def _extrude(xz, dim, y0, y1, ds, overhang=0.0):
     return _lift(xz, np.concatenate([y0 - extra[::-1], ys, y1 + extra]))
 
 
+def _wall_shell(o, *, dim, ds, xp, xt, xe, beta_deg, height, width, reach, extend):
+    """(fixed, piston) wall particles along floor, beach, back wall, piston and (3-D) side walls moved ``o``
+    outward.  ``extend``: continue walls 2h past the corners (the piston below the floor, the floor and beach
+    beyond the side walls, the side walls below the bed) for a single MK sheet; without it (nested
+    layers of a ghost wall) each shell stops at its corners and the outer shells fill them."""
+    cb, sb = np.cos(np.radians(beta_deg)), np.sin(np.radians(beta_deg))
+    tb = np.tan(np.radians(beta_deg))
+    below = ds * np.ceil(reach / ds - 1e-9)
+    xc = xt + o * (1.0 / cb - 1.0) / tb  # where the moved floor and beach meet
+    floor = _segment((-o, -o), (xc, -o), ds)
+    beach = _segment((xc, -o), (xe + o * sb, height - o * cb), ds)[1:]
+    back = _segment((-o, -o), (-o, height), ds)[1:]
+    if extend:
+        zp = -o + ds * np.arange(-round(below / ds), int(np.ceil((height + o) / ds - 1e-9)) + 1)
+        zp = zp[zp != -o]  # the floor has the particle at z = -o
+    else:  # above the nominal floor: lower down the piston would sit on the floor's lattice points
+        zp = -o + ds * np.arange(1, int(np.ceil((height + o) / ds - 1e-9)) + 1)
+        zp = zp[zp > 0.0]
+    piston = np.column_stack([np.full(len(zp), xp - o), zp])
+    fixed = [_extrude(np.vstack([floor, beach, back]), dim, -o, width + o, ds, overhang=reach if extend else 0.0)]
+    if dim == 3:
+        # side walls: a grid over the tank's x-z section at y = -o and y = W + o (down to 2h below the bed if extend)
+        x0, x1 = -o, xe + o * sb
+        nxs = int(np.ceil((x1 - x0) / ds))
+        zs = np.arange(-o - (below if extend else 0.0), height + 0.5 * ds, ds)
+        gx, gz = np.meshgrid(np.linspace(x0, x1, nxs + 1), zs, indexing="ij")
+        gx, gz = gx.ravel(), gz.ravel()
+        bed = bed_line(gx, xt, beta_deg, o)
+        if extend:
+            keep = (gz > bed - reach) & (np.abs(gz - bed) > 0.5 * ds)
+        else:
+            keep = (gz > bed + 0.5 * ds) & (gx > x0 + 0.5 * ds)
+        for y in (-o, width + o):
+            fixed.append(np.column_stack([gx[keep], np.full(keep.sum(), y), gz[keep]]))
+    # a nested shell's piston spans the water's width only: it slides between the side walls' layers
+    y0, y1 = (-o, width + o) if extend else (0.5 * ds, width - 0.5 * ds)
+    return np.vstack(fixed), _extrude(piston, dim, y0, y1, ds)
+
+
 def build_tank(
-    *, dim, dx, D, H, beta_deg, h, width=0.4, l1=None, height=None, wall_ratio=1.0, wall_offset=0.0, rho0=1000.0,
-    c0, g=9.81,
+    *, dim, dx, D, H, beta_deg, h, width=0.4, l1=None, height=None, wall_ratio=1.0, wall_offset=0.0, wall_layers=1,
+    rho0=1000.0, c0, g=9.81,
 ) -> Tank:
-    """Lay out walls and fluid for the case (see the module docstring for the rules)."""
+    """Lay out walls and fluid for the case (see the module docstring for the rules).
+
+    ``wall_layers`` > 1 lays that many nested shells, spacing dx apart from ``wall_offset`` outward (the
+    ghost walls of ``wall_pressure``); one shell is a Monaghan-Kajtar sheet of spacing dx / ``wall_ratio``.
+    """
     if l1 is None:
         l1 = auto_l1(H, D, g)
     l1 = np.ceil(l1 / dx) * dx
     if height is None:
         height = auto_height(H, D, beta_deg, dx)
-    tb = np.tan(np.radians(beta_deg))
-    reach = 2.0 * h  # kernel support: how far past a corner a wall must go
+    cb, sb = np.cos(np.radians(beta_deg)), np.sin(np.radians(beta_deg))
     xp = piston_x(dx, h)
     xt = xp + l1
-    xe = xt + height / tb
-    ds = dx / wall_ratio
-    below = ds * np.ceil(reach / ds - 1e-9)
-
-    # wall lines: the nominal floor, beach, back wall, piston and side walls moved o outward
-    o = wall_offset
-    cb, sb = np.cos(np.radians(beta_deg)), np.sin(np.radians(beta_deg))
-    xc = xt + o * (1.0 / cb - 1.0) / tb  # where the moved floor and beach meet
-    floor = _segment((-o, -o), (xc, -o), ds)
-    beach = _segment((xc, -o), (xe + o * sb, height - o * cb), ds)[1:]
-    back = _segment((-o, -o), (-o, height), ds)[1:]
-    zp = -o + ds * np.arange(-round(below / ds), int(np.ceil((height + o) / ds - 1e-9)) + 1)
-    zp = zp[zp != -o]  # the floor has the particle at z = -o
-    piston = np.column_stack([np.full(len(zp), xp - o), zp])
-    fixed = [_extrude(np.vstack([floor, beach, back]), dim, -o, width + o, ds, overhang=reach)]
-    if dim == 3:
-        # side walls: a grid over the tank's x-z section, down to 2h below the bed, at y = -o and y = W + o
-        x0, x1 = -o, xe + o * sb
-        nxs = int(np.ceil((x1 - x0) / ds))
-        zs = np.arange(-o - below, height + 0.5 * ds, ds)
-        gx, gz = np.meshgrid(np.linspace(x0, x1, nxs + 1), zs, indexing="ij")
-        gx, gz = gx.ravel(), gz.ravel()
-        bed = bed_line(gx, xt, beta_deg, o)
-        keep = (gz > bed - reach) & (np.abs(gz - bed) > 0.5 * ds)
-        for y in (-o, width + o):
-            fixed.append(np.column_stack([gx[keep], np.full(keep.sum(), y), gz[keep]]))
-    piston3 = _extrude(piston, dim, -o, width + o, ds)
-    wall_pos = np.vstack(fixed + [piston3])
+    xe = xt + height / np.tan(np.radians(beta_deg))
+    geometry = dict(dim=dim, xp=xp, xt=xt, xe=xe, beta_deg=beta_deg, height=height, width=width, reach=2.0 * h)
+    if wall_layers == 1:
+        shells = [_wall_shell(wall_offset, ds=dx / wall_ratio, extend=True, **geometry)]
+    else:
+        shells = [_wall_shell(wall_offset + k * dx, ds=dx, extend=False, **geometry) for k in range(wall_layers)]
+    fixed = [s[0] for s in shells]
+    pistons = [s[1] for s in shells]
+    wall_pos = np.vstack(fixed + pistons)
     is_piston = np.zeros(len(wall_pos), dtype=bool)
-    is_piston[-len(piston3):] = True
+    is_piston[-sum(len(p) for p in pistons):] = True
+    o = wall_offset
 
     # fluid lattice: columns dx apart, layers of the settled column
     b = eos.tait_b(rho0, c0)

@@ -84,6 +84,11 @@ class Goring:
         u = self.celerity * eps * s / (1.0 + eps * s)
         return np.where(np.abs(tau) <= 0.5 * self.duration, u, 0.0)
 
+    def acceleration(self, t):
+        """Paddle acceleration at time t, du/dt by a central difference of ``velocity`` (step 1e-6 of the duration)."""
+        d = 1e-6 * self.duration
+        return float((self.velocity(t + d) - self.velocity(t - d)) / (2.0 * d))
+
     @property
     def travel(self) -> float:
         """Distance the paddle actually covers, S tanh(3.8)."""

@@ -217,3 +217,18 @@ def test_existing_scheduler(tmp_path, one_by_one, four):
     assert proc.returncode == 0, log
     assert f"scheduler {address}" in log
     assert _table(out) == one_by_one
+
+
+def test_set_overrides_every_case_and_is_kept_with_the_study(tmp_path, four):
+    """--set reaches every planned case and the stored study.toml (so report and resume see it); a bad key or
+    value is refused before any work, naming the field and the allowed values."""
+    spec, where = study.load(four)
+    spec = study.with_settings(spec, ["physics.walls=adami", "physics.diffusion_form=fourtakas"])
+    plan = study.plan(spec, 2, where)
+    assert {(p.case.physics.walls, p.case.physics.diffusion_form) for p in plan.cases} == {("adami", "fourtakas")}
+    study.claim(tmp_path / "s", spec, 2, where)
+    stored, _ = study.read_study_file(tmp_path / "s")
+    assert stored.set["physics.walls"] == "adami"
+    res = CliRunner().invoke(app, ["study", str(four), "--set", "physics.walls=adam", "--out", str(tmp_path / "o")])
+    assert res.exit_code == 2 and "physics.walls" in res.output and "'adami'" in res.output
+    assert not (tmp_path / "o").exists()

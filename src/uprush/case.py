@@ -57,9 +57,9 @@ class PhysicsSpec(_Section):
     smagorinsky: float = Field(0.12, ge=0.0, le=1.0, description="Smagorinsky constant Cs")
     blin: float = Field(6.6e-4, ge=0.0, le=1.0, description="isotropic SPS constant C_I")
     density_diffusion: bool = Field(False, description="delta-SPH density diffusion (form: diffusion_form)")
-    diffusion_form: Literal["fourtakas", "molteni-colagrossi"] = Field(
-        "fourtakas", description="density-diffusion term: Fourtakas et al. (2019, hydrostatic part removed) or "
-        "Molteni-Colagrossi (2009)",
+    diffusion_form: Literal["molteni-colagrossi", "fourtakas"] = Field(
+        "molteni-colagrossi", description="density-diffusion term: Molteni-Colagrossi (2009), or Fourtakas et al. "
+        "(2019) with the hydrostatic part removed (better still water; see README for what it does to run-up)",
     )
     delta: float = Field(0.1, ge=0.0, le=1.0, description="density-diffusion coefficient")
     rho0: float = Field(1000.0, gt=0.0, description="reference density (kg/m^3)")
@@ -233,7 +233,8 @@ def toml_error(err: tomllib.TOMLDecodeError, text: str) -> str:
     return msg
 
 
-def _parse_value(text: str):
+def parse_value(text: str):
+    """A value in TOML syntax (1.5, true, [1, 2], \"text\"), or the text itself."""
     try:
         return tomllib.loads(f"v = {text}")["v"]
     except tomllib.TOMLDecodeError:
@@ -257,7 +258,7 @@ def apply_overrides(case: Case, settings: list[str]) -> Case:
                 problems.append(f"--set {key}: {p} is not a section")
                 break
         else:
-            node[parts[-1]] = _parse_value(text.strip())
+            node[parts[-1]] = parse_value(text.strip())
     if problems:
         raise CaseError(problems)
     return from_dict(data)

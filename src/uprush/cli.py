@@ -181,6 +181,9 @@ def study(
     checkpoint_every: str = typer.Option("2min", "--checkpoint-every", help="checkpoint interval of each case"),
     only: Optional[list[str]] = typer.Option(None, "--only", help="run only the cases whose label matches this "
                                              "shell pattern (repeatable), e.g. 'HD0.*_D0.2'; the table lists all"),
+    settings: Optional[list[str]] = typer.Option(None, "--set", help="override for every case, section.key=value "
+                                                 "(repeatable, TOML values), e.g. physics.walls=adami; kept in "
+                                                 "DIR/study.toml with the study's own [set]"),
     progress: bool = typer.Option(True, help="show the study progress bar"),
 ):
     """Run a study (a base case and the cases to vary) on dask; finished cases are never re-run."""
@@ -212,6 +215,7 @@ def study(
         except ValueError as err:
             _fail(2, str(err))
         spec, where = study_mod.load(name)
+        spec = study_mod.with_settings(spec, settings or [])
         plan = study_mod.plan(spec, dim, where)
         study_mod.select(plan, only or [])  # a pattern that matches nothing fails before any work
         out = out or Path("runs") / f"{spec.name}-{dim}d"

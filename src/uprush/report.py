@@ -39,8 +39,8 @@ from .tank import runup_law  # noqa: E402
 DPI = 80
 REST_NOTE = ("R/D is the shoreline particle's height above the nominal depth D (the paper's definition); "
              "'from rest' measures it from the model's own settled shoreline at the paddle start, a particle "
-             "centre within about 0.3 Δ of D (the walls lie at the MK equilibrium gap outside the nominal tank; "
-             "before uprush 0.2 the water sat 0.3-0.6 Δ above D): the difference is a resolution error. Both count "
+             "centre up to about 0.5 Δ from D (the last particle of the thin shoreline wedge; on MK walls it also "
+             "floats where the wall force carries its weight): the difference is a resolution error. Both count "
              "from the paddle start (runs made before the gauge did so have both recomputed from the 0.01 s samples).")
 FIG5_T_STAR = [18.161, 19.047, 19.932, 20.818, 27.905, 28.791, 29.677, 30.653, 31.499, 32.335]
 
@@ -99,7 +99,16 @@ class _Study:
     def status_line(self) -> str:
         n = {s: sum(r["status"] == s for r in self.rows) for s in ("done", "failed", "running", "pending")}
         return (f"{len(self.rows)} cases: {n['done']} done, {n['failed']} failed, {n['running']} unfinished, "
-                f"{n['pending']} not run; {len(self.plan.skipped)} skipped as unresolved")
+                f"{n['pending']} not run; {len(self.plan.skipped)} skipped as unresolved. {self.physics()}")
+
+    def physics(self) -> str:
+        """The wall model and density diffusion of the study's cases (they change every number)."""
+        kinds = set()
+        for p in self.plan.cases:
+            ph = p.case.physics
+            kinds.add(f"walls: {ph.walls}, density diffusion: "
+                      + (f"{ph.diffusion_form} (δ = {ph.delta:g})" if ph.density_diffusion else "off"))
+        return "; ".join(sorted(kinds)) + "."
 
 
 def _regime_ok(r):

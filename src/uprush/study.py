@@ -126,6 +126,17 @@ def load(name_or_path: str | Path) -> tuple[StudySpec, Path | None]:
         raise StudyError([f"{'.'.join(str(p) for p in e['loc']) or 'study'}: {e['msg']}" for e in err.errors()]) from None
 
 
+def with_settings(spec: StudySpec, settings: list[str]) -> StudySpec:
+    """The study with ``section.key=value`` overrides (TOML values, bare strings allowed) added to its [set]."""
+    extra = {}
+    for item in settings:
+        if "=" not in item:
+            raise StudyError([f"--set {item!r}: expected section.key=value, e.g. physics.walls=adami"])
+        key, text = item.split("=", 1)
+        extra[key.strip()] = case_mod.parse_value(text.strip())
+    return spec.model_copy(update={"set": {**spec.set, **extra}}) if extra else spec
+
+
 def _label(settings: dict) -> str:
     short = {"wave.height_ratio": "HD", "tank.beach_angle_deg": "beta", "tank.depth": "D",
              "particles.spacing": "dx", "physics.viscosity": ""}

@@ -24,8 +24,9 @@ def _wall_pressure(fluid, p, rho, wall, wacc):
     grid = CellGrid.covering(np.minimum(fluid.min(0), wall.min(0)), np.maximum(fluid.max(0), wall.max(0)), H, 2)
     _, order, start = bin_particles(fluid, grid)
     count, idx = neighbour_list(wall, fluid[order], start, grid, 2.0 * H, False)
-    prw = np.zeros(len(wall))
-    wall_pressure.extrapolate(wall, wacc, fluid[order], rho[order], p[order], count, idx, prm, prw)
+    prw, wrho = np.zeros(len(wall)), np.zeros(len(wall))
+    wall_pressure.extrapolate(wall, wacc, fluid[order], rho[order], p[order], count, idx, prm, prw, wrho)
+    assert wrho == pytest.approx(eos.density(prw * wrho**2, RHO0, b), rel=1e-12)
     # back from p / rho_w^2 to p_w: p = rho0 (1 + p/B)^(2/7) prw, solved by fixed point
     pw = prw * RHO0**2
     for _ in range(50):
@@ -117,3 +118,29 @@ def test_adami_walls_in_3d_leave_no_doubled_particles():
     deep = m.pos[m.pos[:, 2] < c.tank.depth - 2.0 * m.resolved.h]
     n = np.array([len(x) for x in allp.query_ball_point(deep, 2.0 * m.resolved.h)])
     assert n.min() >= 2 / 3 * np.median(n)
+
+
+def test_spray_leaving_an_adami_wall_stays_in_the_density_band():
+    """A lone particle (no fluid neighbours) leaving the wall at 1 m/s expands by the wall continuity term; the
+    wall density-diffusion term pulls it towards rho_w, so it leaves the wall's reach (2.6 dx in 0.026 s) above
+    the 0.8 rho0 at which a run stops (measured 0.85; without density diffusion 0.78, the BP4 failure)."""
+    from uprush.forces import build_rates
+
+    prm, b = _prm()
+    prm[P.NU] = 1e-6
+    wall = np.array([[x, 0.0, z] for z in (-0.5 * DX, -1.5 * DX) for x in DX * np.arange(-6, 7)])
+    nw = len(wall)
+    for diffusion, survives in (("molteni-colagrossi", True), (None, False)):
+        rates = build_rates("laminar", diffusion, "adami")
+        pos, vel, rho = np.array([[0.0, 0.0, 0.5 * DX]]), np.array([[0.0, 0.0, 1.0]]), np.array([RHO0])
+        prw, wrho, drho, acc, nnb = np.zeros(nw), np.zeros(nw), np.zeros(1), np.zeros((1, 3)), np.zeros(1, dtype=np.int64)
+        dt = 1e-5
+        for _ in range(int(2.0 * H / dt)):
+            p = eos.pressure(rho, RHO0, b)
+            wall_pressure.extrapolate(wall, np.zeros_like(wall), pos, rho, p, np.ones(nw, dtype=np.int32),
+                                      np.zeros((nw, 1), dtype=np.int32), prm, prw, wrho)
+            rates(pos, vel, rho, p / rho**2, np.zeros((1, 6)), np.zeros(1, dtype=np.int32),
+                  np.zeros((1, 1), dtype=np.int32), wall, np.zeros_like(wall), prw, wrho,
+                  np.array([nw], dtype=np.int32), np.arange(nw, dtype=np.int32)[None, :], prm, drho, acc, nnb)
+            rho, pos = rho + dt * drho, pos + dt * vel
+        assert (rho[0] > 0.8 * RHO0) == survives, rho[0] / RHO0

@@ -40,15 +40,17 @@ def build_rates(model: str, diffusion: str | None, walls: str = "monaghan-kajtar
     The returned function fills ``drho``, ``acc`` (gravity included) and ``nnb``
     (fluid neighbours within 2h) for the fluid particles, given the fluid and wall
     arrays and the fluid-fluid and fluid-wall Verlet lists (``neighbours.neighbour_list``);
-    ``pr`` is p/rho^2 of the fluid and ``wpr`` that of the wall particles (read by the Adami wall only).
+    ``pr`` is p/rho^2 of the fluid, ``wpr`` and ``wrho`` p/rho^2 and rho of the wall particles (read by the
+    Adami wall only: its pressure force, continuity and density-diffusion terms).
     """
     visc = VISCOSITY[model]
     wall_visc = WALL_VISCOSITY[model]
     diff = density_diffusion.FORMS[diffusion] if diffusion else density_diffusion.none
+    wall_diff = diff if walls == "adami" else density_diffusion.none  # MK walls carry no density
     wall_force, wall_continuity = WALLS[walls]
 
     @nb.njit(parallel=True, fastmath=True)
-    def rates(pos, vel, rho, pr, tau, ncount, nidx, wpos, wvel, wpr, wcount, widx, prm, drho, acc, nnb):
+    def rates(pos, vel, rho, pr, tau, ncount, nidx, wpos, wvel, wpr, wrho, wcount, widx, prm, drho, acc, nnb):
         h = prm[P.H]
         alpha = prm[P.ALPHA]
         m = prm[P.MASS]
@@ -104,6 +106,7 @@ def build_rates(model: str, diffusion: str | None, walls: str = "monaghan-kajtar
                 dvy = vyi - wvel[k, 1]
                 dvz = vzi - wvel[k, 2]
                 dr += wall_continuity(F, dvx * dx + dvy * dy + dvz * dz, prm)
+                dr += wall_diff(r2, dz, F, rhoi, wrho[k], mw, prm)
                 fx, fy, fz = wall_force(dx, dy, dz, r2, r, F, pri, wpr[k], prm)
                 vx, vy, vz = wall_visc(i, k, dx, dy, dz, r2, F, dvx, dvy, dvz, rhoi, rhoi, mw, tau, prm)
                 ax += fx + vx

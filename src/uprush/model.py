@@ -36,7 +36,7 @@ LIST_MARGIN = 1.15  # Verlet-list radius / 2h: the skin 0.15 x 2h lets a list se
 CELLS_PER_RADIUS = 2  # list radius / cell side: finer cells test fewer candidates per list
 ZERO = np.zeros((1, 3))
 FLUID_ARRAYS = ("pos", "vel", "rho", "ids", "acc", "drho", "nnb", "pos_built")
-WALL_ARRAYS = ("wpos", "wvel", "wacc", "wpr", "w_piston", "w_x0", "wpos_built")
+WALL_ARRAYS = ("wpos", "wvel", "wacc", "wpr", "wrho", "w_piston", "w_x0", "wpos_built")
 
 
 class Model:
@@ -85,7 +85,8 @@ class Model:
         self.w_piston = self.tank.wall_is_piston.copy()
         self.w_x0 = self.wpos[:, 0].copy()  # rest x of each wall particle
         self.wacc = np.zeros_like(self.wpos)
-        self.wpr = np.zeros(len(self.wpos))  # p / rho^2 of the wall particles (Adami walls)
+        self.wpr = np.zeros(len(self.wpos))  # p / rho^2 and rho of the wall particles (Adami walls)
+        self.wrho = np.full(len(self.wpos), ph.rho0)
 
         self.acc = np.zeros((n, 3))
         self.drho = np.zeros(n)
@@ -211,9 +212,9 @@ class Model:
             self.nu_t_max = sps_stress(self.grad, rho, self.prm, self.tau)
         p = self.pressure(rho)
         if self.adami:
-            extrapolate(self.wpos, self.wacc, pos, rho, p, *self.flist, self.prm, self.wpr)
+            extrapolate(self.wpos, self.wacc, pos, rho, p, *self.flist, self.prm, self.wpr, self.wrho)
         self._rates(
-            pos, vel, rho, p / (rho * rho), self.tau, *self.nlist, self.wpos, self.wvel, self.wpr, *self.wlist,
+            pos, vel, rho, p / (rho * rho), self.tau, *self.nlist, self.wpos, self.wvel, self.wpr, self.wrho, *self.wlist,
             self.prm, self.drho, self.acc, self.nnb,
         )
 

@@ -13,7 +13,10 @@ momentum and continuity equations as a neighbour of mass m = the fluid's,
 
     dv_i/dt += -m (p_i/rho_i^2 + p_w/rho_w^2) grad_i W_iw,   d rho_i/dt += m (v_i - v_w) . grad_i W_iw,
 
-so the wall pushes exactly as hard as the water against it presses: a deep column
+and, with density diffusion on, in the diffusion term with its density rho_w (the
+walls complete the kernel support of the Laplacian, and a particle that leaves
+the wall as spray relaxes to rho_w instead of expanding without bound by the wall
+continuity term).  So the wall pushes exactly as hard as the water against it presses: a deep column
 and a thin run-up film both rest dx/2 above the wall instead of where a fixed
 Monaghan-Kajtar force balances their weight.  A wall particle with no fluid
 neighbours, or one whose extrapolated pressure is negative, gets p_w = 0, so the
@@ -29,8 +32,8 @@ from .kernels import wendland_w
 
 
 @nb.njit(parallel=True, fastmath=True, cache=True)
-def extrapolate(wpos, wacc, pos, rho, p, count, idx, prm, prw):
-    """p_w / rho_w^2 of every wall particle into ``prw`` (Adami Eq. 27, clamped at p_w >= 0).
+def extrapolate(wpos, wacc, pos, rho, p, count, idx, prm, prw, wrho):
+    """p_w / rho_w^2 and rho_w of every wall particle into ``prw`` and ``wrho`` (Adami Eq. 27, clamped at p_w >= 0).
 
     ``count``, ``idx``: the wall-to-fluid Verlet list; ``wacc``: (n_wall, 3) wall accelerations.
     """
@@ -68,6 +71,7 @@ def extrapolate(wpos, wacc, pos, rho, p, count, idx, prm, prw):
             pw = 0.0
         rw = rho0 * (1.0 + pw / b) ** (1.0 / 7.0)
         prw[k] = pw / (rw * rw)
+        wrho[k] = rw
 
 
 @nb.njit(inline="always", cache=True)

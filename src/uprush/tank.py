@@ -29,8 +29,8 @@ water fills the nominal tank (depth D, shoreline at x_s).  Walls that meet at a
 corner are continued 2h past it (the piston below the floor, the floor and beach
 beyond the side walls, the side walls below the bed), so a fluid particle in a
 corner feels a full wall on each side.  Adami walls (``wall_pressure``) are instead
-nested shells of the same walls at spacing dx, dx/2, 3dx/2, ... outside the nominal
-walls; the outer shells fill the corners, and the piston's shells span the water's
+nested shells of the same walls with particles dx apart, dx/2, 3dx/2, ... outside the
+nominal walls; the outer shells fill the corners, and the piston's shells span the water's
 width only, sliding between the side walls' layers.
 """
 

@@ -29,7 +29,6 @@ from .neighbours import CellGrid, bin_particles, max_norm, neighbour_list
 from .tank import build_tank
 from .velocity_gradient import velocity_gradient
 from .viscosity import sps_stress
-from .wall_pressure import extrapolate
 from .wavemaker import Goring
 
 LIST_MARGIN = 1.15  # Verlet-list radius / 2h: the skin 0.15 x 2h lets a list serve several steps
@@ -212,7 +211,7 @@ class Model:
             self.nu_t_max = sps_stress(self.grad, rho, self.prm, self.tau)
         p = self.pressure(rho)
         if self.adami:
-            extrapolate(self.wpos, self.wacc, pos, rho, p, *self.flist, self.prm, self.wpr, self.wrho)
+            wall_pressure.extrapolate(self.wpos, self.wacc, pos, rho, p, *self.flist, self.prm, self.wpr, self.wrho)
         self._rates(
             pos, vel, rho, p / (rho * rho), self.tau, *self.nlist, self.wpos, self.wvel, self.wpr, self.wrho, *self.wlist,
             self.prm, self.drho, self.acc, self.nnb,

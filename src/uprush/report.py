@@ -155,7 +155,7 @@ def convergence(s: _Study, out: Path, vfolder) -> str:
     pr = [(r["spacing_m"], r.get("paper_R_over_D")) for r in rows if r.get("paper_R_over_D")]
     if pr:
         ax.plot(*zip(*pr), "s--", mfc="none", label="Shadloo et al. (3-D)")
-    if len(rows) >= 3 and ext:
+    if ext:
         ax.plot([0.0], [ext.value], "k*", label=f"Richardson, p = {ext.order:.2f}")
     ax.set_xlabel("particle spacing Δ (m)")
     ax.set_ylabel("R/D")

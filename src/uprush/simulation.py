@@ -27,7 +27,8 @@ from typing import Callable
 
 import numpy as np
 
-from . import __version__, checkpoint, diagnostics, output, profiles
+from . import __version__, checkpoint, diagnostics, droplets, output, profiles
+from . import params as P
 from .breaking import BreakingDetector
 from .figures import paddle_figure
 from .runup import RunupGauge, rest_referenced
@@ -78,6 +79,7 @@ class Simulation:
         self.u_max = (0.0, float("nan"))  # (value, time)
         self.omega_max = (0.0, float("nan"))
         self.dt0 = None
+        self.droplet_size = droplets.full_support(self.case.particles.h_factor, model.dim)
         self.wall_s = 0.0
         self.dt = 0.0  # the last step taken
         self.next_sample = self.next_snap = model.t
@@ -92,7 +94,7 @@ class Simulation:
         gauges = self.case.output.gauges
         self.header = [
             "t", "shoreline_x", "shoreline_z", "runup", "paddle_x", "paddle_u", "kinetic", "potential",
-            "mass", "volume", "dt", "u_max", "omega_max",
+            "mass", "volume", "dt", "u_max", "omega_max", "droplets_out_of_band",
         ] + [f"eta_at_{x:g}" for x in gauges]
         self._ep0 = None
         self.snapshots = output.SnapshotSeries(self.out_dir) if self.out_dir else None
@@ -113,26 +115,35 @@ class Simulation:
         xp, up = m.paddle(m.t)
         eta = diagnostics.surface_elevation(m, self.case.output.gauges, nmin)
         volume = float((m.mass / m.rho).sum())
+        spray = self._check_density()
         self.rows.append(
             [m.t, xs, zs, zs - self.case.tank.depth, xp, up, ek, ep - self._ep0, m.mass * m.n_fluid, volume,
-             dt, u, w] + eta
+             dt, u, w, spray] + eta
         )
         if m.t >= m.wave.t_start:
             self.breaking.update(m.t, m.pos, m.nnb)
-        self._check_density()
         self._check_walls()
         self._good = (m.t, m.pos, m.vel, m.rho, m.ids)
         for cb in self.callbacks:
             cb(self)
 
-    def _check_density(self):
+    def _check_density(self) -> int:
+        """Stop if a particle of the body of water has rho/rho0 outside ``DENSITY_BAND``; return how many
+        particles outside it belong to detached droplets (``droplets``), which do not stop the run."""
         m = self.model
         ratio = m.rho / self.case.physics.rho0
         bad = np.flatnonzero((ratio < DENSITY_BAND[0]) | (ratio > DENSITY_BAND[1]))
-        if bad.size:
-            i = bad[np.argmax(np.abs(ratio[bad] - 1.0))]
-            self._fail("density", f"{bad.size} particle(s) with rho/rho0 outside {DENSITY_BAND}; worst id "
-                       f"{m.ids[i]} rho/rho0 = {ratio[i]:.4g} at {m.pos[i].round(4).tolist()}")
+        if not bad.size:
+            return 0
+        size = droplets.piece_sizes(m.pos, *m.nlist, 2.0 * m.prm[P.H])[bad]
+        body = size >= self.droplet_size
+        if body.any():
+            k = np.flatnonzero(body)[np.argmax(np.abs(ratio[bad[body]] - 1.0))]
+            i = bad[k]
+            self._fail("density", f"{body.sum()} particle(s) with rho/rho0 outside {DENSITY_BAND}; worst id "
+                       f"{m.ids[i]} rho/rho0 = {ratio[i]:.4g} at {m.pos[i].round(4).tolist()}, in a body of "
+                       f"{size[k]} particles")
+        return int(bad.size)
 
     def _check_walls(self):
         """Stop if a fluid particle has crossed a wall: below the floor or beach, behind the
@@ -379,6 +390,7 @@ class Simulation:
             "omega_max": self.omega_max[0],
             "t_omega_max_s": self.omega_max[1],
             "last_good_t_s": self._good[0] if self._good else None,
+            "droplets_out_of_band_max": int(max((r[13] for r in self.rows), default=0)),
             "breaking": self.breaking.regime(self.runup.t_R),
             "t_break_s": self.breaking.t_break,
             "break_xz_m": self.breaking.where,

@@ -1,0 +1,56 @@
+"""Detached droplets: the connected pieces of the fluid, pairs closer than the kernel support 2h joined.
+
+A piece holding fewer particles than one full kernel support (``full_support``:
+pi (2h/dx)^2 in 2-D, (4/3) pi (2h/dx)^3 in 3-D) has no particle whose kernel sum is
+complete, so its density is not an estimate of the continuum's: spray thrown off a
+breaker or the backwash can pair up, compress and fly apart, and its rho leaves
+the weakly compressible band while the water stays sound.  The simulation's density
+check (``Simulation._check_density``) counts such particles instead of stopping
+the run (DualSPHysics removes them, "RhopOut"; we keep them and say how many).
+"""
+
+import math
+
+import numba as nb
+import numpy as np
+
+
+def full_support(h_over_dx: float, dim: int) -> int:
+    """Particles of a lattice of spacing dx inside one kernel support of radius 2h."""
+    r = 2.0 * h_over_dx
+    return int(math.pi * r * r if dim == 2 else 4.0 / 3.0 * math.pi * r**3)
+
+
+@nb.njit(cache=True)
+def _root(parent, i):
+    while parent[i] != i:
+        parent[i] = parent[parent[i]]
+        i = parent[i]
+    return i
+
+
+@nb.njit(cache=True)
+def piece_sizes(pos, count, idx, radius):
+    """Size of the connected piece each particle belongs to (union-find over the Verlet list,
+    pairs closer than ``radius`` joined; the list must hold every such pair)."""
+    n = pos.shape[0]
+    parent = np.arange(n)
+    r2max = radius * radius
+    for i in range(n):
+        for q in range(count[i]):
+            j = idx[i, q]
+            d2 = 0.0
+            for a in range(3):
+                d = pos[i, a] - pos[j, a]
+                d2 += d * d
+            if d2 < r2max:
+                ri, rj = _root(parent, i), _root(parent, j)
+                if ri != rj:
+                    parent[max(ri, rj)] = min(ri, rj)
+    size = np.zeros(n, dtype=np.int64)
+    for i in range(n):
+        size[_root(parent, i)] += 1
+    out = np.empty(n, dtype=np.int64)
+    for i in range(n):
+        out[i] = size[_root(parent, i)]
+    return out

@@ -10,8 +10,8 @@ from uprush.simulation import Simulation
 
 @pytest.fixture(scope="module", params=["monaghan-kajtar", "adami"])
 def settled(request):
-    """The built-in case (MK walls, Molteni-Colagrossi diffusion), and on Adami walls with Fourtakas diffusion."""
-    extra = ["physics.walls=adami", "physics.diffusion_form=fourtakas"] if request.param == "adami" else []
+    """The built-in case (MK walls, Fourtakas diffusion), and on Adami walls."""
+    extra = ["physics.walls=adami"] if request.param == "adami" else []
     c = case.apply_overrides(case.load("still-water"), ["time.end_time=1.5"] + extra)
     model = Model(c)
     mass0 = model.mass * model.n_fluid
@@ -19,8 +19,8 @@ def settled(request):
     return model, mass0
 
 
-@pytest.mark.xfail(reason="known defect: MK walls with Molteni-Colagrossi diffusion: the bottom layer ~6 % (worst "
-                   "10 %) under hydrostatic; Adami walls with Fourtakas diffusion: the bottom layer within 2.5 %, but "
+@pytest.mark.xfail(reason="known defect: MK walls: the bottom layer ~4 % (worst 6 %) over hydrostatic; "
+                   "Adami walls: the bottom layer within 2.5 %, but "
                    "the surface layer sinks 0.2 dx and the layers 2-4 dx under the surface read 3-8 % low", strict=False)
 def test_hydrostatic_pressure(settled):
     """p within 3 % of rho0 g (D - z) below the top two layers, in the constant-depth section."""
@@ -36,7 +36,7 @@ def test_hydrostatic_pressure(settled):
 
 
 def test_water_at_rest(settled):
-    """Every particle slower than 0.05 m/s after 1.5 s (Adami walls with Fourtakas diffusion: 0.02 m/s measured)."""
+    """Every particle slower than 0.05 m/s after 1.5 s (Adami walls: 0.02 m/s measured)."""
     model, _ = settled
     vmax = np.sqrt((model.vel**2).sum(axis=1)).max()
     if model.case.physics.walls == "monaghan-kajtar" and vmax >= 0.05:

@@ -58,8 +58,8 @@ class PhysicsSpec(_Section):
     blin: float = Field(6.6e-4, ge=0.0, le=1.0, description="isotropic SPS constant C_I")
     density_diffusion: bool = Field(False, description="delta-SPH density diffusion (form: diffusion_form)")
     diffusion_form: Literal["molteni-colagrossi", "fourtakas"] = Field(
-        "molteni-colagrossi", description="density-diffusion term: Molteni-Colagrossi (2009), or Fourtakas et al. "
-        "(2019) with the hydrostatic part removed (better still water; see README for what it does to run-up)",
+        "fourtakas", description="density-diffusion term: Fourtakas et al. (2019), Molteni-Colagrossi's with the "
+        "hydrostatic part removed, or the plain Molteni-Colagrossi (2009) term (see README for what each does to run-up)",
     )
     delta: float = Field(0.1, ge=0.0, le=1.0, description="density-diffusion coefficient")
     rho0: float = Field(1000.0, gt=0.0, description="reference density (kg/m^3)")

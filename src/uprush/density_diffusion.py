@@ -11,8 +11,9 @@ dynamic part, replacing rho_i - rho_j by
 
     (rho_i - rho_j) - (rho^H_i - rho^H_j),   rho^H_j - rho^H_i = rho0 [(1 + rho0 g z_ij / B)^(1/gamma) - 1],
 
-z_ij = z_i - z_j, which vanishes for a fluid at hydrostatic rest.  Off by default
-(Shadloo et al. used none); ``none`` below is the compiled stand-in that costs nothing.
+z_ij = z_i - z_j, which vanishes for a fluid at hydrostatic rest; it is the form used when
+diffusion is on (``physics.diffusion_form``).  Off by default (Shadloo et al. used none; the
+built-in cases switch it on); ``none`` below is the compiled stand-in that costs nothing.
 """
 
 import numba as nb

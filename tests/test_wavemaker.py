@@ -41,3 +41,15 @@ def test_velocity_is_derivative_of_displacement():
     eps = 1e-6
     fd = (w.displacement(t + eps) - w.displacement(t - eps)) / (2 * eps)
     np.testing.assert_allclose(w.velocity(t), fd, rtol=1e-6, atol=1e-9)
+
+
+@pytest.mark.parametrize("H_over_D", [0.1, 0.65])
+def test_acceleration_is_derivative_of_velocity(H_over_D):
+    """The analytic du/dt matches a central difference of u (rel. 1e-5) and is zero outside the motion."""
+    w = Goring(H_over_D * 0.4, 0.4, t_start=0.5)
+    t = np.linspace(w.t_start + 0.01, w.t_start + w.duration - 0.01, 500)
+    eps = 1e-6
+    fd = (w.velocity(t + eps) - w.velocity(t - eps)) / (2 * eps)
+    peak = np.abs(fd).max()
+    np.testing.assert_allclose(w.acceleration(t), fd, rtol=1e-5, atol=1e-6 * peak)
+    assert w.acceleration(0.2) == 0.0 and w.acceleration(w.t_start + w.duration + 0.1) == 0.0

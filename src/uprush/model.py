@@ -149,7 +149,7 @@ class Model:
         self.wpos[sel, 0] = self.w_x0[sel] + (xp - self.tank.x_piston)
         self.wvel[sel, 0] = up
         if self.adami:
-            self.wacc[sel, 0] = self.wave.acceleration(t)
+            self.wacc[sel, 0] = float(self.wave.acceleration(t))
 
     @property
     def skin(self) -> float:

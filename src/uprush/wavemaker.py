@@ -85,9 +85,15 @@ class Goring:
         return np.where(np.abs(tau) <= 0.5 * self.duration, u, 0.0)
 
     def acceleration(self, t):
-        """Paddle acceleration at time t, du/dt by a central difference of ``velocity`` (step 1e-6 of the duration)."""
-        d = 1e-6 * self.duration
-        return float((self.velocity(t + d) - self.velocity(t - d)) / (2.0 * d))
+        """Paddle acceleration at time t (0 outside the motion): with s = sech^2(theta), eps = H/D and
+        d theta/d tau = k C / (1 + eps s) from Eq. 17,  du/dt = -2 k C^2 eps s tanh(theta) / (1 + eps s)^3."""
+        t = np.asarray(t, dtype=float)
+        tau = t - self.t_mid
+        th = self.theta(tau)
+        s = 1.0 / np.cosh(th) ** 2
+        eps = self.H / self.D
+        a = -2.0 * self.k * self.celerity**2 * eps * s * np.tanh(th) / (1.0 + eps * s) ** 3
+        return np.where(np.abs(tau) <= 0.5 * self.duration, a, 0.0)
 
     @property
     def travel(self) -> float:

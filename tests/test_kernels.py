@@ -67,3 +67,22 @@ def test_kernel_vanishes_at_support():
     assert wendland_f(2.0, 1.0, 1.0) == 0.0
     assert boundary_kernel(0.0, 1.0) == pytest.approx(1.77)
     assert boundary_kernel(2.0, 1.0) == 0.0
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+@pytest.mark.parametrize("h_factor", [1.3, 1.5])
+def test_lattice_gradient_of_a_linear_field(dim, h_factor):
+    """sum_j dx^d (x_j - x_i) dW_ij/dx_i over a square lattice, the SPH derivative of f = x, is 1 in the
+    continuum.  At the production h = 1.3 dx it is 2.6 % (2-D) and 2.1 % (3-D) short, so a settled column
+    needs a pressure gradient that much steeper than rho0 g (README, still water); at h = 1.5 dx within 0.3 %
+    (0.9739, 0.9789; 0.9974, 1.0006)."""
+    dx = 0.02
+    h = h_factor * dx
+    alpha = wendland_alpha(dim, h)
+    k = np.arange(-6, 7) * dx
+    grids = [g.ravel() for g in np.meshgrid(*([k] * dim), indexing="ij")]
+    r = np.sqrt(sum(g**2 for g in grids))
+    F = np.array([wendland_f(ri, h, alpha) if ri > 0 else 0.0 for ri in r])
+    x = grids[0]
+    total = float(np.sum(x * F * (-x))) * dx**dim  # grad_i W_ij = F (r_i - r_j), r_i = 0
+    assert abs(total - 1.0) < (0.03 if h_factor == 1.3 else 0.003)

@@ -26,7 +26,7 @@ import numpy as np
 from . import __version__
 
 FILENAME = "checkpoint.h5"
-FORMAT = 1
+FORMAT = 2  # 2: uprush 0.4 (time-series columns for droplets and the body-of-water gauge)
 
 
 class CheckpointError(ValueError):

@@ -42,6 +42,11 @@ REST_NOTE = ("R/D is the shoreline particle's height above the nominal depth D (
              "centre up to about 0.5 Δ from D (the last particle of the thin shoreline wedge; on MK walls it also "
              "floats where the wall force carries its weight): the difference is a resolution error. Both count "
              "from the paddle start (runs made before the gauge did so have both recomputed from the 0.01 s samples).")
+BODY_NOTE = ("'body' counts only shoreline particles connected to the body of water (a piece of at least one "
+             "full kernel support, 21 particles in 2-D and 73 in 3-D): a run-up film thinner than a particle breaks "
+             "into beads of a few particles that pass the paper's neighbour test and slide on up the beach; where the "
+             "two gauges differ the film is not resolved and the truth lies between them (blank: a run made before "
+             "uprush 0.4 had this gauge).")
 FIG5_T_STAR = [18.161, 19.047, 19.932, 20.818, 27.905, 28.791, 29.677, 30.653, 31.499, 32.335]
 
 
@@ -133,16 +138,17 @@ def convergence(s: _Study, out: Path, vfolder) -> str:
 
     ours, papers = errors("R_over_D"), errors("paper_R_over_D")
     table = [[r["spacing_m"], r["n_fluid"] + r["n_wall"], r.get("paper_n_particles"), r["wall_s_per_sim_s"],
-              r.get("paper_wall_s_per_sim_s"), r["R_over_D"], r["R_over_D_rest"], r.get("paper_R_over_D"), e[0], pe[0],
-              e[1], pe[1]] for r, e, pe in zip(rows, ours, papers)]
+              r.get("paper_wall_s_per_sim_s"), r["R_over_D"], r["R_over_D_rest"], r["R_over_D_body"],
+              r.get("paper_R_over_D"), e[0], pe[0], e[1], pe[1]] for r, e, pe in zip(rows, ours, papers)]
     md.append(_md_table(["Δ (m)", "particles", "paper", "wall s / sim s", "paper (GPU)", "R/D", "R/D from rest",
-                         "paper R/D", "error vs finest %", "paper", "error vs next finer %", "paper"], table))
+                         "R/D body", "paper R/D", "error vs finest %", "paper", "error vs next finer %", "paper"], table))
     if len(rows) >= 2:
         change = abs(_rel(rows[-2]["R_over_D"], rows[-1]["R_over_D"]))
         change_rest = abs(_rel(rows[-2]["R_over_D_rest"], rows[-1]["R_over_D_rest"]) or float("nan"))
         md += ["", f"R/D changes by **{change:.2f} %** ({change_rest:.2f} % from rest) between the two finest levels "
                f"(Δ = {rows[-2]['spacing_m']:g} and {rows[-1]['spacing_m']:g} m; acceptance < 3 %). Wall time is this "
-               "run's machine, the paper's a Tesla M2075 GPU; particle counts include wall particles.", "", REST_NOTE]
+               "run's machine, the paper's a Tesla M2075 GPU; particle counts include wall particles.", "", REST_NOTE, "",
+               BODY_NOTE]
     ext = richardson.extrapolate([r["spacing_m"] for r in rows], [r["R_over_D"] for r in rows])
     if len(rows) >= 3:
         md += ["", (f"Richardson extrapolation of the three finest levels (Celik et al. 2008): apparent order "
@@ -351,15 +357,20 @@ def bp4(s: _Study, out: Path, vfolder) -> str:
         near = validation.lab_runup_at(vfolder, r["H_over_D"])
         interp = float(np.exp(np.interp(np.log(r["H_over_D"]), np.log(lh), np.log(lr))))
         table.append([r["H_over_D"], r["H_over_D"] * r["depth_m"] / r["spacing_m"], r["R_over_D"], r["R_over_D_rest"],
-                      near, interp, _rel(r["R_over_D"], near), _rel(r["R_over_D_rest"], near), r["breaking"]])
-    md.append(_md_table(["H/d", "H/Δ", "R/d", "R/d from rest", "lab (±0.01)", "lab (interpolated)", "diff %",
-                         "diff % from rest", "breaking"], table))
-    md += ["", REST_NOTE]
+                      r["R_over_D_body"], near, interp, _rel(r["R_over_D"], near), _rel(r["R_over_D_rest"], near),
+                      _rel(r["R_over_D_body"], near), r["breaking"]])
+    md.append(_md_table(["H/d", "H/Δ", "R/d", "R/d from rest", "R/d body", "lab (±0.01)", "lab (interpolated)", "diff %",
+                         "diff % from rest", "diff % body", "breaking"], table))
+    md += ["", REST_NOTE, "", BODY_NOTE]
     fig, ax = plt.subplots(figsize=(6, 4))
     for flag, m, label in ((0, "o", "lab, non-breaking"), (1, "x", "lab, breaking")):
         sel = lab["breaking"] == flag
         ax.loglog(lab["H_over_d"][sel], lab["R_over_d"][sel], m, color="grey", label=label)
     ax.loglog([r["H_over_D"] for r in s.done], [r["R_over_D"] for r in s.done], "rs", label=f"uprush {s.tag}")
+    body = [r for r in s.done if r.get("R_over_D_body") is not None]
+    if body:
+        ax.loglog([r["H_over_D"] for r in body], [r["R_over_D_body"] for r in body], "r^", mfc="none",
+                  label=f"uprush {s.tag}, body gauge")
     hd = np.logspace(-2.5, 0, 50)
     ax.loglog(hd, runup_law(hd, math.degrees(math.atan(1 / 19.85))), "k-", lw=0.8, label="Eq. 18")
     ax.set_xlabel("H/d")

@@ -2,7 +2,14 @@
 at least N neighbours (N ~ 10) is the shoreline; the run-up is its **vertical**
 height above still water (the paper says "y-position"; its vertical axis is z).
 
-Requiring N neighbours excludes spray and single particles left on the beach.
+Requiring N neighbours excludes spray and single particles left on the beach, but not
+the beads a run-up film breaks into once it is thinner than a particle: a row of
+four-particle clusters sliding up the beach, each cluster apart from the others,
+passes a 2-D threshold of 3.  ``body_shoreline_particle`` adds the condition that
+the particle belong to the body of water: a connected piece (pairs closer than 2h
+joined, ``droplets``) of at least one full kernel support.  The summary reports the
+paper's gauge as ``R_over_D`` and this one as ``R_over_D_body``; where they differ,
+the run-up film is not resolved.
 
 The model's settled shoreline does not sit exactly at z = D: the walls lie at the
 equilibrium gap outside the nominal tank (``boundary.equilibrium_gap``), but the
@@ -28,22 +35,74 @@ def shoreline_particle(pos, nnb, nmin):
     return best
 
 
+@nb.njit(cache=True)
+def body_shoreline_particle(pos, nnb, nmin, count, idx, radius, min_piece):
+    """Index of the attached fluid particle with the largest x whose connected piece (Verlet list
+    ``count``, ``idx``; pairs closer than ``radius``) holds at least ``min_piece`` particles (-1 if none).
+
+    Candidates are taken in decreasing x; a breadth-first search from each stops as soon as it has
+    reached ``min_piece`` particles, and a piece found smaller is struck off whole.
+    """
+    n = pos.shape[0]
+    state = np.zeros(n, dtype=np.int8)  # 1: struck off (in a small piece), 2: reached by the current search
+    queue = np.empty(n, dtype=np.int64)
+    r2max = radius * radius
+    while True:
+        best = -1
+        bx = -np.inf
+        for i in range(n):
+            if state[i] == 0 and nnb[i] >= nmin and pos[i, 0] > bx:
+                bx = pos[i, 0]
+                best = i
+        if best < 0:
+            return -1
+        state[best] = 2
+        queue[0] = best
+        head, tail = 0, 1
+        while head < tail and tail < min_piece:
+            i = queue[head]
+            head += 1
+            for q in range(count[i]):
+                j = idx[i, q]
+                if state[j] != 0:
+                    continue
+                d2 = 0.0
+                for a in range(3):
+                    d = pos[i, a] - pos[j, a]
+                    d2 += d * d
+                if d2 < r2max:
+                    state[j] = 2
+                    queue[tail] = j
+                    tail += 1
+                    if tail >= min_piece:
+                        break
+        if tail >= min_piece:
+            return best
+        for k in range(tail):
+            state[queue[k]] = 1
+
+
 class RunupGauge:
     """Keeps the shoreline and the maximum run-up R with its time, counted from the paddle start
     (the start-up transient of the lattice can throw the shoreline up the beach while settling)."""
 
-    def __init__(self, depth: float, min_neighbours: int, t_start: float = 0.0):
+    def __init__(self, depth: float, min_neighbours: int, t_start: float = 0.0, min_piece: int = 0):
         self.depth = depth
         self.nmin = min_neighbours
+        self.min_piece = min_piece  # > 0: count only particles of the body of water (body_shoreline_particle)
         self.t_start = t_start
         self.R = -np.inf
         self.t_R = float("nan")
         self.x_R = float("nan")
         self.last = (float("nan"), float("nan"))
 
-    def update(self, t, pos, nnb):
-        """Measure the shoreline now; return (x, z) of the shoreline particle."""
-        i = shoreline_particle(pos, nnb, self.nmin)
+    def update(self, t, pos, nnb, nlist=None, radius=0.0):
+        """Measure the shoreline now; return (x, z) of the shoreline particle.  A gauge with ``min_piece``
+        needs the fluid Verlet list ``nlist`` = (count, idx) and the support radius 2h."""
+        if self.min_piece:
+            i = body_shoreline_particle(pos, nnb, self.nmin, nlist[0], nlist[1], radius, self.min_piece)
+        else:
+            i = shoreline_particle(pos, nnb, self.nmin)
         if i < 0:
             return self.last
         x, z = float(pos[i, 0]), float(pos[i, 2])

@@ -69,7 +69,9 @@ class Simulation:
         self.callbacks = list(callbacks)
         self.progress = progress
         nmin = self.case.min_neighbours
+        self.droplet_size = droplets.full_support(self.case.particles.h_factor, model.dim)
         self.runup = RunupGauge(self.case.tank.depth, nmin, model.wave.t_start)
+        self.runup_body = RunupGauge(self.case.tank.depth, nmin, model.wave.t_start, min_piece=self.droplet_size)
         tank = model.tank
         self.breaking = BreakingDetector(
             self.case.particles.spacing, tank.x_piston + self.case.tank.depth + 0.5 * model.wave.stroke,
@@ -79,7 +81,6 @@ class Simulation:
         self.u_max = (0.0, float("nan"))  # (value, time)
         self.omega_max = (0.0, float("nan"))
         self.dt0 = None
-        self.droplet_size = droplets.full_support(self.case.particles.h_factor, model.dim)
         self.wall_s = 0.0
         self.dt = 0.0  # the last step taken
         self.next_sample = self.next_snap = model.t
@@ -94,7 +95,7 @@ class Simulation:
         gauges = self.case.output.gauges
         self.header = [
             "t", "shoreline_x", "shoreline_z", "runup", "paddle_x", "paddle_u", "kinetic", "potential",
-            "mass", "volume", "dt", "u_max", "omega_max", "droplets_out_of_band",
+            "mass", "volume", "dt", "u_max", "omega_max", "droplets_out_of_band", "body_shoreline_x", "body_shoreline_z",
         ] + [f"eta_at_{x:g}" for x in gauges]
         self._ep0 = None
         self.snapshots = output.SnapshotSeries(self.out_dir) if self.out_dir else None
@@ -118,7 +119,7 @@ class Simulation:
         spray = self._check_density()
         self.rows.append(
             [m.t, xs, zs, zs - self.case.tank.depth, xp, up, ek, ep - self._ep0, m.mass * m.n_fluid, volume,
-             dt, u, w, spray] + eta
+             dt, u, w, spray, *self.runup_body.last] + eta
         )
         if m.t >= m.wave.t_start:
             self.breaking.update(m.t, m.pos, m.nnb)
@@ -219,6 +220,7 @@ class Simulation:
         """The workflow state a checkpoint needs (the model's is in ``Model.state``)."""
         return {
             "R": self.runup.R, "t_R": self.runup.t_R, "x_R": self.runup.x_R, "last": list(self.runup.last),
+            "body": [self.runup_body.R, self.runup_body.t_R, self.runup_body.x_R, *self.runup_body.last],
             "u_max": list(self.u_max), "omega_max": list(self.omega_max), "dt0": self.dt0, "dt": self.dt,
             "ep0": self._ep0, "t_break": self.breaking.t_break, "where": self.breaking.where,
             "next_sample": self.next_sample, "next_snap": self.next_snap, "wall_s": self.wall_s,
@@ -231,6 +233,9 @@ class Simulation:
     def set_state(self, d: dict):
         self.runup.R, self.runup.t_R, self.runup.x_R = d["R"], d["t_R"], d["x_R"]
         self.runup.last = tuple(d["last"])
+        b = self.runup_body
+        b.R, b.t_R, b.x_R, *last = (float(v) for v in d["body"])
+        b.last = tuple(last)
         self.u_max, self.omega_max = tuple(d["u_max"]), tuple(d["omega_max"])
         self.dt0, self.dt, self._ep0 = d["dt0"], d["dt"], d["ep0"]
         self.breaking.t_break = d["t_break"]
@@ -319,6 +324,7 @@ class Simulation:
                 except FloatingPointError as err:  # the step outran the Verlet-list skin
                     self._fail("time step", str(err))
                 self.runup.update(m.t, m.pos, m.nnb)
+                self.runup_body.update(m.t, m.pos, m.nnb, m.nlist, 2.0 * m.prm[P.H])
                 if self.next_profile < len(self.profile_times) and m.t >= self.profile_times[self.next_profile]:
                     self.record_profile()
                 if bar:
@@ -383,6 +389,9 @@ class Simulation:
             "x_runup_m": self.runup.x_R,
             "runup_counted_from_s": self.runup.t_start,
             "R_over_D_rest": R_rest / D,
+            "R_over_D_body": self.runup_body.R / D,
+            "t_runup_body_s": self.runup_body.t_R,
+            "x_runup_body_m": self.runup_body.x_R,
             "t_runup_rest_s": t_rest,
             "shoreline_rest_offset_m": z_rest - D,
             "u_max": self.u_max[0],

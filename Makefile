@@ -21,9 +21,10 @@ test: setup          ## set up and run the test suite
 bench: setup         ## 3-D throughput benchmark (particle-steps/s, pair interactions/s)
 	$(BIN)/python benchmarks/bench_forces.py
 
+# a study with a failed case exits 1; the leading '-' carries on, and the report lists the failure
 validate: setup      ## the 2-D versions of the four studies and their report, into runs/validate
-	$(BIN)/uprush study bp4 --dim 2 --out runs/validate/bp4-2d --no-progress
-	$(BIN)/uprush study convergence --dim 2 --out runs/validate/convergence-2d --no-progress
-	$(BIN)/uprush study viscosity --dim 2 --out runs/validate/viscosity-2d --no-progress
-	$(BIN)/uprush study parameter --dim 2 --out runs/validate/parameter-2d --no-progress
+	-$(BIN)/uprush study bp4 --dim 2 --out runs/validate/bp4-2d --no-progress
+	-$(BIN)/uprush study convergence --dim 2 --out runs/validate/convergence-2d --no-progress
+	-$(BIN)/uprush study viscosity --dim 2 --out runs/validate/viscosity-2d --no-progress
+	-$(BIN)/uprush study parameter --dim 2 --out runs/validate/parameter-2d --no-progress
 	$(BIN)/uprush report runs/validate

@@ -45,7 +45,7 @@ def body_shoreline_particle(pos, nnb, nmin, count, idx, radius, min_piece):
     """
     n = pos.shape[0]
     state = np.zeros(n, dtype=np.int8)  # 1: struck off (in a small piece), 2: reached by the current search
-    queue = np.empty(n, dtype=np.int64)
+    queue = np.empty(min_piece, dtype=np.int64)  # a search stops at min_piece particles
     r2max = radius * radius
     while True:
         best = -1

@@ -22,6 +22,16 @@ def full_support(h_over_dx: float, dim: int) -> int:
 
 
 @nb.njit(cache=True)
+def joined(pos, i, j, r2max):
+    """True where particles i and j are closer than the joining radius (r2max = radius^2)."""
+    d2 = 0.0
+    for a in range(pos.shape[1]):
+        d = pos[i, a] - pos[j, a]
+        d2 += d * d
+    return d2 < r2max
+
+
+@nb.njit(cache=True)
 def _root(parent, i):
     while parent[i] != i:
         parent[i] = parent[parent[i]]
@@ -39,11 +49,7 @@ def piece_sizes(pos, count, idx, radius):
     for i in range(n):
         for q in range(count[i]):
             j = idx[i, q]
-            d2 = 0.0
-            for a in range(3):
-                d = pos[i, a] - pos[j, a]
-                d2 += d * d
-            if d2 < r2max:
+            if joined(pos, i, j, r2max):
                 ri, rj = _root(parent, i), _root(parent, j)
                 if ri != rj:
                     parent[max(ri, rj)] = min(ri, rj)

@@ -22,6 +22,8 @@ instead, which removes that resolution-dependent offset; the summary reports bot
 import numba as nb
 import numpy as np
 
+from .droplets import joined
+
 
 @nb.njit(cache=True)
 def shoreline_particle(pos, nnb, nmin):
@@ -64,13 +66,7 @@ def body_shoreline_particle(pos, nnb, nmin, count, idx, radius, min_piece):
             head += 1
             for q in range(count[i]):
                 j = idx[i, q]
-                if state[j] != 0:
-                    continue
-                d2 = 0.0
-                for a in range(3):
-                    d = pos[i, a] - pos[j, a]
-                    d2 += d * d
-                if d2 < r2max:
+                if state[j] == 0 and joined(pos, i, j, r2max):
                     state[j] = 2
                     queue[tail] = j
                     tail += 1

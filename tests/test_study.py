@@ -100,6 +100,23 @@ def test_rerun_skips_finished_cases_and_status_shows_them(four, on_cluster):
     assert res.exit_code == 0 and "4 done, 0 running, 0 failed, 0 pending" in res.output
 
 
+def test_results_of_an_older_version_are_found_by_their_case(four, on_cluster, tmp_path):
+    """A case directory named by another key (an older uprush hashed the case without the fields added
+    since) holding the same resolved case is found by content: the re-run skips it and the table keeps it."""
+    import shutil
+
+    out, _ = on_cluster
+    old = tmp_path / "s"
+    shutil.copytree(out, old)
+    for k, d in enumerate(sorted((old / "cases").iterdir())):
+        d.rename(d.with_name(f"0000000000000{k:03d}"))
+    res = CliRunner().invoke(app, ["study", str(four), "--out", str(old), "--no-progress"])
+    assert res.exit_code == 0, res.output
+    assert "4 done already, 0 to run" in res.output
+    assert _table(old) == _table(out)
+    assert len(list((old / "cases").iterdir())) == 4
+
+
 def test_only_runs_the_chosen_cases(four, one_by_one, tmp_path):
     """--only PATTERN runs the matching cases (the same numbers); the table lists the rest as pending."""
     label = sorted(one_by_one)[0]

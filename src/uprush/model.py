@@ -11,7 +11,11 @@ Two force evaluations per step.  Time step (Monaghan 1992; Morris et al. 1997):
 
 While the water settles before the paddle starts, velocities are damped,
 v <- v exp(-dt / tau) after each step (dynamic relaxation, ``wave.settle_damping``):
-the fluid relaxes to the gaps the wall forces impose without sloshing.
+the fluid relaxes to the gaps the wall forces impose without sloshing.  The damping
+acts until ``wave.settle_damping_time`` (default: the whole wait); damped motion is
+overdamped, so the thin shoreline wedge on an MK beach is still creeping towards its
+free equilibrium (about 1 dx higher) when the damping stops, and a free interval
+before the paddle starts lets it get there.
 
 The model knows no workflow: ``Simulation`` decides when to sample and write.
 """
@@ -55,6 +59,8 @@ class Model:
             wall_layers=wall_pressure.n_layers(dx, r.h) if self.adami else 1, rho0=ph.rho0, c0=r.c0, g=ph.g,
         )
         self.wave = Goring(r.H, case.tank.depth, ph.g, t_start=case.wave.settle_time)
+        damp = case.wave.settle_damping_time
+        self.damping_until = self.wave.t_start if damp is None else min(damp, self.wave.t_start)
         self._paddle_at = (None, 0.0, 0.0)
         self.mass = self.tank.mass
         beta_w = self.wall_ratio
@@ -260,7 +266,7 @@ class Model:
         self.vel = self.vel + dt * self.acc
         self.rho = self.rho + dt * self.drho
         tau = self.case.wave.settle_damping
-        if tau > 0 and self.t < self.wave.t_start:
+        if tau > 0 and self.t < self.damping_until:
             self.vel *= np.exp(-dt / tau)
         self.t = t + dt
         self.steps += 1

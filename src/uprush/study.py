@@ -32,6 +32,7 @@ their checkpoint.
 from __future__ import annotations
 
 import fnmatch
+import functools
 import hashlib
 import itertools
 import json
@@ -225,7 +226,32 @@ def select(plan_: Plan, patterns: list[str]) -> list[PlannedCase]:
 
 
 def case_dir(out: Path, p: PlannedCase) -> Path:
-    return Path(out) / "cases" / p.key
+    """Where a planned case's results live: ``cases/<key>``, or the directory an older uprush made for
+    the same physics (its key hashed the case without the fields added since, which take their
+    defaults), so that an upgrade re-runs nothing."""
+    d = Path(out) / "cases" / p.key
+    if d.exists():
+        return d
+    cases = Path(out) / "cases"
+    if not cases.is_dir():
+        return d
+    return _stored_by_content(str(cases.resolve()), cases.stat().st_mtime_ns).get(_content(p.case), d)
+
+
+def _content(c: case_mod.Case) -> str:
+    return json.dumps(c.model_dump(mode="json"), sort_keys=True)
+
+
+@functools.lru_cache(maxsize=8)
+def _stored_by_content(cases: str, mtime_ns: int) -> dict[str, Path]:
+    """{resolved case as read by this version: directory} for the case directories under ``cases``."""
+    found = {}
+    for f in sorted(Path(cases).glob("*/case.toml")):
+        try:
+            found.setdefault(_content(case_mod.load(f)), f.parent)
+        except (case_mod.CaseError, ValueError, OSError):
+            continue
+    return found
 
 
 def case_status(d: Path) -> str:

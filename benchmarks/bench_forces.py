@@ -9,7 +9,9 @@ force evaluations each).  Particle-steps count fluid + wall particles, as the
 PySPH peer figures do.  Pair interactions count fluid-fluid and fluid-wall pairs
 within 2h per force evaluation (Adami walls: also the wall-fluid pairs of the wall
 pressure pass).  Also prints wall-clock seconds per simulated
-second and peak memory (RSS) per particle.
+second and peak memory (RSS) per particle, and the time per step of the two run-up gauges a
+run updates after every step (``runup``: the paper's and the body-of-water gauge; timed
+separately, on the settled tank, where the body gauge's first candidate is in the body).
 
 The tank starts at rest, where a Verlet list would last for ever; the benchmark
 rebuilds it as often as a run does at the wave's peak speed u_ref (the largest
@@ -26,7 +28,10 @@ import numba
 import numpy as np
 
 from uprush import case
+from uprush.droplets import full_support
 from uprush.model import Model
+from uprush import params as P
+from uprush.runup import RunupGauge
 
 
 def wall_pairs(m):
@@ -36,6 +41,22 @@ def wall_pairs(m):
     targets = idx[np.arange(idx.shape[1]) < count[:, None]]
     r2 = ((m.pos[query] - m.wpos[targets]) ** 2).sum(axis=1)
     return int((r2 < 4.0 * m.resolved.h**2).sum())
+
+
+def gauges_ms_per_step(m, steps):
+    """Wall milliseconds per step of the two run-up gauges' updates (after a compiling call)."""
+    nmin = m.case.min_neighbours
+    paper = RunupGauge(m.case.tank.depth, nmin)
+    body = RunupGauge(m.case.tank.depth, nmin, min_piece=full_support(m.case.particles.h_factor, m.dim))
+    radius = 2.0 * m.prm[P.H]
+    for _ in range(2):
+        paper.update(m.t, m.pos, m.nnb)
+        body.update(m.t, m.pos, m.nnb, m.nlist, radius)
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        paper.update(m.t, m.pos, m.nnb)
+        body.update(m.t, m.pos, m.nnb, m.nlist, radius)
+    return (time.perf_counter() - t0) / steps * 1e3
 
 
 def bench(model_name, threads, steps, name, walls):
@@ -54,6 +75,7 @@ def bench(model_name, threads, steps, name, walls):
             m._rebuild()
         m.step(m.stable_dt())
     el = time.perf_counter() - t0
+    gauge_ms = gauges_ms_per_step(m, steps)
     n = m.n_fluid + m.n_wall
     pairs = int(m.nnb.sum()) + wall_pairs(m) * (2 if m.adami else 1)
     rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
@@ -62,7 +84,7 @@ def bench(model_name, threads, steps, name, walls):
         f"{el / steps * 1e3:7.1f} ms/step  {n * steps / el / 1e6:6.3f} M particle-steps/s  "
         f"{2 * pairs * steps / el / 1e6:6.1f} M pair-interactions/s  "
         f"{el / steps / dt_wave:7.0f} s wall per simulated s  {steps / max(m.rebuilds - builds, 1):4.1f} steps per list  "
-        f"peak RSS {rss / n:6.0f} B/particle",
+        f"peak RSS {rss / n:6.0f} B/particle  gauges {gauge_ms:5.2f} ms/step",
         flush=True,
     )
 

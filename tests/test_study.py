@@ -117,6 +117,16 @@ def test_results_of_an_older_version_are_found_by_their_case(four, on_cluster, t
     assert len(list((old / "cases").iterdir())) == 4
 
 
+def test_cost_estimate_orders_cases_as_they_ran(four, on_cluster):
+    """The estimate a study uses to start its costliest cases first is within a factor 1.5 of the
+    fluid particle-steps the cases took."""
+    out, _ = on_cluster
+    spec, where = study.load(four)
+    for p in study.plan(spec, 2, where).cases:
+        s = json.loads((study.case_dir(out, p) / "summary.json").read_text())
+        assert 1 / 1.5 < study.estimated_cost(p.case) / (s["n_fluid"] * s["steps"]) < 1.5
+
+
 def test_only_runs_the_chosen_cases(four, one_by_one, tmp_path):
     """--only PATTERN runs the matching cases (the same numbers); the table lists the rest as pending."""
     label = sorted(one_by_one)[0]

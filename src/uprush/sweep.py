@@ -145,6 +145,7 @@ def run(out: Path, plan: study_mod.Plan, opts: ClusterOptions, checkpoint_every:
         log(f"  skipped {label}: {why}")
     chosen = study_mod.select(plan, list(only))
     todo = [p for p in chosen if study_mod.case_status(study_mod.case_dir(out, p)) != "done"]
+    todo.sort(key=lambda p: study_mod.estimated_cost(p.case), reverse=True)  # longest first
     picked = f", {len(chosen)} chosen by --only" if only else ""
     log(f"study: {len(planned)} case(s){picked}, {len(chosen) - len(todo)} done already, {len(todo)} to run")
     if todo:
@@ -154,8 +155,8 @@ def run(out: Path, plan: study_mod.Plan, opts: ClusterOptions, checkpoint_every:
         try:
             futures = {
                 client.submit(run_case, p.case.to_toml(), str(study_mod.case_dir(out, p)), opts.threads,
-                              checkpoint_every, key=f"case-{p.label}-{p.key}", pure=False): p
-                for p in todo
+                              checkpoint_every, key=f"case-{p.label}-{p.key}", pure=False, priority=len(todo) - k): p
+                for k, p in enumerate(todo)
             }
             bar = _Bar(len(todo)) if progress else None
             start = time.perf_counter()

@@ -54,3 +54,26 @@ def test_paper_nonbreaking_particle_count_matches_table1():
 
     m = Model(case.load("paper-nonbreaking"))
     assert m.n_fluid == pytest.approx(75435, rel=0.15)
+
+
+def test_settling_damping_stops_at_its_time(tiny_case):
+    """wave.settle_damping_time ends the damping early: up to it the run is the damped one (bitwise),
+    after it the start-up motion is no longer removed (more kinetic energy than the damped run)."""
+    import numpy as np
+
+    from uprush.model import Model
+
+    runs = {}
+    for key, extra in (("damped", []), ("free", ["wave.settle_damping_time=0.04"])):
+        m = Model(case.apply_overrides(case.from_dict(tiny_case), extra))
+        assert m.damping_until == (0.2 if key == "damped" else 0.04)
+        while m.t < 0.035:
+            m.step(m.stable_dt())
+        early = m.vel.copy()
+        while m.t < 0.15:
+            m.step(m.stable_dt())
+        runs[key] = early, float((m.vel**2).sum())
+    assert np.array_equal(runs["damped"][0], runs["free"][0])
+    assert runs["free"][1] > 2.0 * runs["damped"][1]
+    late = Model(case.apply_overrides(case.from_dict(tiny_case), ["wave.settle_damping_time=5.0"]))
+    assert late.damping_until == 0.2  # never past the paddle start

@@ -77,3 +77,28 @@ def test_settling_damping_stops_at_its_time(tiny_case):
     assert runs["free"][1] > 2.0 * runs["damped"][1]
     late = Model(case.apply_overrides(case.from_dict(tiny_case), ["wave.settle_damping_time=5.0"]))
     assert late.damping_until == 0.2  # never past the paddle start
+
+
+def test_stored_case_files_read_as_they_were_meant(tiny_case, tmp_path, monkeypatch):
+    """A case file written before a field existed reads with the value that gave its physics then,
+    not with whatever the default has become."""
+    import tomllib
+
+    import tomli_w
+
+    data = tomllib.loads(case.from_dict(tiny_case).to_toml())
+    del data["tank"]["beach_layer"]
+    path = tmp_path / "case.toml"
+    path.write_text(tomli_w.dumps(data))
+    monkeypatch.setattr(case.TankSpec.model_fields["beach_layer"], "default", "fitted")
+    case.TankSpec.model_rebuild(force=True)
+    case.Case.model_rebuild(force=True)
+    try:
+        assert case.from_dict(data).tank.beach_layer == "fitted"  # the default has changed
+        assert case.load_stored(path).tank.beach_layer == "lattice"
+        assert case.load_stored(path).wave.settle_damping_time is None
+    finally:
+        monkeypatch.undo()
+        case.TankSpec.model_rebuild(force=True)
+        case.Case.model_rebuild(force=True)
+    assert case.from_dict(data).tank.beach_layer == "lattice"

@@ -49,3 +49,29 @@ def test_walls_lie_the_gap_outside_the_nominal_tank():
     assert floor[:, 2] == pytest.approx(-o, abs=1e-12)
     flat = m.pos[:, 0] < t.x_toe
     assert m.pos[flat, 2].min() == pytest.approx(0.5 * t.dx, rel=1e-2)
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_fitted_beach_layer_fills_the_water_volume(dim):
+    """tank.beach_layer = "fitted": the particles' volume sum m/rho equals the still water's (flat section
+    plus the wedge over the beach, times W in 3-D) within two particles' volume (the lattice meets the sloping
+    beach at random offsets); the lattice cut dx/2 from the beach lacks about a layer dx/2 thick along it.
+    No particle closer than dx/2 to the beach or above D."""
+    D, dx, beta = 0.4, 0.02, 20.0
+    tb = np.tan(np.radians(beta))
+    got = {}
+    for layer in ("lattice", "fitted"):
+        c = case.from_dict({"name": "t", "dim": dim, "tank": {"depth": D, "beach_angle_deg": beta, "l1": 1.0,
+                                                              "width": 0.1, "beach_layer": layer},
+                            "particles": {"spacing": dx}})
+        m = Model(c)
+        t = m.tank
+        area = D * (t.x_toe - t.x_piston) + 0.5 * D * D / tb
+        water = area * (0.1 if dim == 3 else 1.0)
+        got[layer] = (m.mass / m.rho).sum() / water
+        x, z = m.pos[:, 0], m.pos[:, 2]
+        normal = z * np.cos(np.radians(beta)) - (x - t.x_toe) * np.sin(np.radians(beta))
+        assert (normal[x > t.x_toe] >= 0.5 * dx - 1e-9).all() and (z <= D).all()
+    wedge_lack = 0.5 * dx * D / np.sin(np.radians(beta)) / (D * 1.0 + 0.5 * D * D / tb)
+    assert got["fitted"] == pytest.approx(1.0, abs=2 * dx * dx / area)
+    assert 1.0 - got["lattice"] == pytest.approx(wedge_lack, rel=0.5)

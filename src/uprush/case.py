@@ -37,6 +37,10 @@ class TankSpec(_Section):
     width: float = Field(0.4, gt=0.0, le=100.0, description="tank width W (m), 3-D only")
     l1: Optional[float] = Field(None, gt=0.0, description="constant-depth length (m); default S + L/2")
     height: Optional[float] = Field(None, gt=0.0, description="tank height (m); default D + 1.5 R_law + 4 dx")
+    beach_layer: Literal["lattice", "fitted"] = Field(
+        "lattice", description="water over the beach: the lattice cut dx/2 from it, or cut dx from it with a row "
+        "of particles dx/2 off it (tank.build_tank)",
+    )
 
 
 class WaveSpec(_Section):
@@ -217,6 +221,20 @@ def load(name_or_path: str | Path) -> Case:
     else:
         raise CaseError([f"case: {name_or_path!r} is neither a file nor a built-in case ({', '.join(builtin_names())})"])
     return from_toml(text, source=str(name_or_path))
+
+
+# Fields added since uprush 0.4.0, when results began to be stored with their case files, and the value
+# that gives what a file without them meant.  Stored cases are read with these (``load_stored``), so a
+# later change of a default cannot make an old result pass for the new physics.
+ADDED_SINCE_0_4 = {("wave", "settle_damping_time"): None, ("tank", "beach_layer"): "lattice"}
+
+
+def load_stored(path: str | Path) -> Case:
+    """A case file written with results by this or an older uprush, read as it was meant then."""
+    data = tomllib.loads(Path(path).read_text())
+    for (section, key), value in ADDED_SINCE_0_4.items():
+        data.setdefault(section, {}).setdefault(key, value)
+    return from_dict(data)
 
 
 def from_toml(text: str, source: str = "case") -> Case:

@@ -57,6 +57,7 @@ class Model:
             dim=case.dim, dx=dx, D=case.tank.depth, H=r.H, h=r.h, beta_deg=case.tank.beach_angle_deg,
             width=case.tank.width, l1=r.l1, height=r.height, wall_ratio=self.wall_ratio, wall_offset=r.wall_offset,
             wall_layers=wall_pressure.n_layers(dx, r.h) if self.adami else 1, rho0=ph.rho0, c0=r.c0, g=ph.g,
+            beach_layer=case.tank.beach_layer,
         )
         self.wave = Goring(r.H, case.tank.depth, ph.g, t_start=case.wave.settle_time)
         damp = case.wave.settle_damping_time

@@ -228,8 +228,8 @@ def select(plan_: Plan, patterns: list[str]) -> list[PlannedCase]:
 
 def case_dir(out: Path, p: PlannedCase) -> Path:
     """Where a planned case's results live: ``cases/<key>``, or the directory an older uprush made for
-    the same physics (its key hashed the case without the fields added since, which take their
-    defaults), so that an upgrade re-runs nothing."""
+    the same physics (its key hashed the case without the fields added since; its case file is read
+    with the values those fields had then, ``case.load_stored``), so that an upgrade re-runs nothing."""
     d = Path(out) / "cases" / p.key
     if d.exists():
         return d
@@ -249,7 +249,7 @@ def _stored_by_content(cases: str, mtime_ns: int) -> dict[str, Path]:
     found = {}
     for f in sorted(Path(cases).glob("*/case.toml")):
         try:
-            found.setdefault(_content(case_mod.load(f)), f.parent)
+            found.setdefault(_content(case_mod.load_stored(f)), f.parent)
         except (case_mod.CaseError, ValueError, OSError):
             continue
     return found

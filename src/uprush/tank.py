@@ -232,9 +232,16 @@ def _wall_shell(o, *, dim, ds, xp, xt, xe, beta_deg, height, width, reach, exten
 
 def build_tank(
     *, dim, dx, D, H, beta_deg, h, width=0.4, l1=None, height=None, wall_ratio=1.0, wall_offset=0.0, wall_layers=1,
-    rho0=1000.0, c0, g=9.81,
+    rho0=1000.0, c0, g=9.81, beach_layer="lattice",
 ) -> Tank:
     """Lay out walls and fluid for the case (see the module docstring for the rules).
+
+    ``beach_layer``: "lattice" keeps the lattice points at least dx/2 (normal) from the beach; the first
+    point of each column then lies dx/2 to 3dx/2 from it, and the water over the beach lacks on average
+    a layer dx/2 thick, which the settled surface pays for (0.2 dx lower in the 1 m ``still-water``
+    tank).  "fitted" keeps the lattice points at least dx from the beach and adds a row of particles
+    dx/2 from it, dx apart along the slope, up to the top layer: dx/2 + (L - dx) per unit length of a
+    layer L thick, on average the full volume.
 
     ``wall_layers`` > 1 lays that many nested shells, spacing dx apart from ``wall_offset`` outward (the
     ghost walls of ``wall_pressure``); one shell is a Monaghan-Kajtar sheet of spacing dx / ``wall_ratio``.
@@ -267,10 +274,18 @@ def build_tank(
     X, L = np.meshgrid(xs, np.arange(len(zs)), indexing="ij")
     X, L = X.ravel(), L.ravel()
     Z = zs[L]
-    above_beach = (X <= xt) | (Z * cb - (X - xt) * sb >= 0.5 * dx - 1e-12)
+    cut = 0.5 * dx if beach_layer == "lattice" else dx
+    above_beach = (X <= xt) | (Z * cb - (X - xt) * sb >= cut - 1e-12)
     xz = np.column_stack([X[above_beach], Z[above_beach]])
+    rho_xz = rhos[L[above_beach]]
+    if beach_layer == "fitted":
+        s = dx * (0.5 + np.arange(int(np.ceil(zs[-1] / sb / dx)) + 1))
+        row = np.column_stack([xt + s * cb - 0.5 * dx * sb, s * sb + 0.5 * dx * cb])
+        row = row[row[:, 1] <= zs[-1] + 1e-12]
+        xz = np.vstack([xz, row])
+        rho_xz = np.concatenate([rho_xz, np.interp(row[:, 1], zs, rhos)])
     ys = np.zeros(1) if dim == 2 else 0.5 * dx + dx * np.arange(int(np.floor(width / dx)))
     fluid = _lift(xz, ys)
-    rho = np.tile(rhos[L[above_beach]], len(ys))
+    rho = np.tile(rho_xz, len(ys))
     return Tank(dim, dx, D, beta_deg, width, float(l1), float(height), xp, float(o), layer_mass * dx ** (dim - 1),
                 fluid, rho, wall_pos, is_piston)

@@ -8,23 +8,40 @@ from uprush.model import Model
 from uprush.simulation import Simulation
 
 
-@pytest.fixture(scope="module", params=["monaghan-kajtar", "adami"])
+CONFIGS = {
+    "monaghan-kajtar": [],
+    "adami": ["physics.walls=adami"],
+    "adami-fitted-h1.5": ["physics.walls=adami", "tank.beach_layer=fitted", "particles.h_factor=1.5"],
+}
+
+
+@pytest.fixture(scope="module", params=list(CONFIGS))
 def settled(request):
-    """The built-in case (MK walls, Fourtakas diffusion), and on Adami walls."""
-    extra = ["physics.walls=adami"] if request.param == "adami" else []
-    c = case.apply_overrides(case.load("still-water"), ["time.end_time=1.5"] + extra)
+    """The built-in case (MK walls, Fourtakas diffusion); on Adami walls; and on Adami walls with the water's
+    full volume over the beach (``tank.beach_layer``) and h = 1.5 dx, where the lattice SPH gradient is
+    within 0.3 % (test_kernels)."""
+    c = case.apply_overrides(case.load("still-water"), ["time.end_time=1.5"] + CONFIGS[request.param])
     model = Model(c)
     mass0 = model.mass * model.n_fluid
     Simulation(model).run()
     return model, mass0
 
 
-@pytest.mark.xfail(reason="known defect: MK walls: the bottom layer ~4 % (worst 6 %) over hydrostatic; "
-                   "Adami walls: the bottom layer within 2.5 %, but "
-                   "the surface layer sinks 0.2 dx and the layers 2-4 dx under the surface read 3-8 % low", strict=False)
-def test_hydrostatic_pressure(settled):
+KNOWN_HYDROSTATIC = {
+    "monaghan-kajtar": "MK walls: the bottom layer 4 % (worst 8 %) over hydrostatic; 5.7 % (worst 9 %) with the "
+                       "fitted beach layer, which fills the water's volume",
+    "adami": "h = 1.3 dx: the lattice SPH gradient is 2.6 % short (bottom layer +1.3 %), and the lattice cut dx/2 "
+             "from the beach lacks 1.85 % of the water: the surface sinks and the layers 2-4 dx under it read "
+             "4 % low (worst 7.7 %); worst 3.3 % with tank.beach_layer = fitted",
+}
+
+
+def test_hydrostatic_pressure(settled, request):
     """p within 3 % of rho0 g (D - z) below the top two layers, in the constant-depth section."""
     model, _ = settled
+    known = KNOWN_HYDROSTATIC.get(request.node.callspec.params["settled"])
+    if known:
+        request.applymarker(pytest.mark.xfail(reason=f"known defect: {known}", strict=False))
     c = model.case
     D, dx, g, rho0 = c.tank.depth, c.particles.spacing, c.physics.g, c.physics.rho0
     sel = (model.pos[:, 0] > model.tank.x_piston + 4 * dx) & (model.pos[:, 0] < model.tank.x_toe - 4 * dx)

@@ -18,7 +18,7 @@ from types import SimpleNamespace
 from typing import Literal, Optional
 
 import tomli_w
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 from . import profiles
 from .boundary import equilibrium_gap, hydrostatic_k
@@ -52,6 +52,18 @@ class WaveSpec(_Section):
         "lattice's start-up transient, and the water then readjusts freely until the paddle starts, as in the "
         "paper's 3 s wait",
     )
+
+    @model_validator(mode="before")
+    @classmethod
+    def _damping_through_the_wait(cls, data):
+        """A damping time at or past the paddle start is the damping throughout the wait: stored as None, so
+        that the same physics is the same case (and finds its stored results)."""
+        if isinstance(data, dict):
+            wait = data.get("settle_time", cls.model_fields["settle_time"].default)
+            damp = data.get("settle_damping_time", cls.model_fields["settle_damping_time"].default)
+            if isinstance(wait, (int, float)) and isinstance(damp, (int, float)) and damp >= wait:
+                data = {**data, "settle_damping_time": None}
+        return data
 
 
 class ParticleSpec(_Section):
@@ -232,7 +244,12 @@ ADDED_SINCE_0_4 = {("wave", "settle_damping_time"): None, ("tank", "beach_layer"
 
 def load_stored(path: str | Path) -> Case:
     """A case file written with results by this or an older uprush, read as it was meant then."""
-    data = tomllib.loads(Path(path).read_text())
+    return stored_from_toml(Path(path).read_text())
+
+
+def stored_from_toml(text: str) -> Case:
+    """``load_stored`` for TOML text (a checkpoint's case)."""
+    data = tomllib.loads(text)
     for (section, key), value in ADDED_SINCE_0_4.items():
         data.setdefault(section, {}).setdefault(key, value)
     return from_dict(data)

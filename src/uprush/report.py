@@ -107,12 +107,14 @@ class _Study:
                 f"{n['pending']} not run; {len(self.plan.skipped)} skipped as unresolved. {self.physics()}")
 
     def physics(self) -> str:
-        """The wall model and density diffusion of the study's cases (they change every number)."""
+        """The wall model, density diffusion and settling wait of the study's cases (they change every number)."""
         kinds = set()
         for p in self.plan.cases:
-            ph = p.case.physics
+            ph, w = p.case.physics, p.case.wave
+            damped = "damped throughout" if w.settle_damping_time is None else f"damped for {w.settle_damping_time:g} s"
             kinds.add(f"walls: {ph.walls}, density diffusion: "
-                      + (f"{ph.diffusion_form} (δ = {ph.delta:g})" if ph.density_diffusion else "off"))
+                      + (f"{ph.diffusion_form} (δ = {ph.delta:g})" if ph.density_diffusion else "off")
+                      + f", settling: {w.settle_time:g} s, {damped}")
         return "; ".join(sorted(kinds)) + "."
 
 

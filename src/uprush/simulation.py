@@ -258,7 +258,7 @@ class Simulation:
         from . import case as case_mod
 
         path = Path(out_dir) / checkpoint.FILENAME
-        c = case_mod.from_toml(checkpoint.read_case_toml(path))
+        c = case_mod.stored_from_toml(checkpoint.read_case_toml(path))  # an older uprush's checkpoint as it was meant
         model = model_factory(c)
         model_state, sim_state = checkpoint.load(path)
         try:

@@ -11,8 +11,15 @@ D = 0.2
 H_OVER_D = 0.2
 
 
-@pytest.fixture(scope="module")
-def wave_run():
+CONFIGS = {
+    "monaghan-kajtar": [],
+    "adami-h1.5": ["physics.walls=adami", "particles.h_factor=1.5"],
+}
+
+
+@pytest.fixture(scope="module", params=list(CONFIGS))
+def wave_run(request):
+    """The wave on the default MK walls, and on Adami walls with h = 1.5 dx (lattice SPH gradient within 0.3 %)."""
     gauges = [4 * D, 5 * D, 8 * D]
     c = case.from_dict({
         "name": "flat", "dim": 2,
@@ -22,6 +29,7 @@ def wave_run():
         "physics": {"density_diffusion": True},
         "output": {"gauges": gauges, "sample_interval": 0.005, "runup_min_neighbours": 3},
     })
+    c = case.apply_overrides(c, CONFIGS[request.param])
     model = Model(c)
     x0 = model.tank.x_piston
     c = case.apply_overrides(c, [f"output.gauges=[{', '.join(str(x0 + g) for g in gauges)}]"])
@@ -42,11 +50,13 @@ def _crest_time(t, eta):
     return float((t[top] * eta[top]).sum() / eta[top].sum())
 
 
-@pytest.mark.xfail(reason="known defect: with Fourtakas diffusion (0.4.0 default) the crest travels at -5.0 % of "
-                   "sqrt(g (D + H)) (fresh clone of 11c04ac; -4.7 % measured in 0.3.0, -3.8 % with Molteni-Colagrossi), at "
-                   "the 5 % limit; part of it is the 2.6 % short SPH gradient at h = 1.3 dx (test_kernels)", strict=False)
-def test_celerity(wave_run):
+def test_celerity(wave_run, request):
     """Crest travels between x = 4D and 8D at sqrt(g (D + H)) within 5 %."""
+    if request.node.callspec.params["wave_run"] == "monaghan-kajtar":
+        request.applymarker(pytest.mark.xfail(strict=False, reason=(
+            "known defect: on MK walls at h = 1.3 dx the crest travels at -4.7 to -5.0 % of sqrt(g (D + H)), at the 5 % "
+            "limit; -3.3 % at h = 1.5 dx (the 2.6 % short lattice gradient at 1.3 dx, test_kernels), -0.5 % on Adami "
+            "walls at h = 1.5 dx (measured with this test's run)")))
     model, rows = wave_run
     t = rows[:, 0]
     c = 4 * D / (_crest_time(t, rows[:, -1]) - _crest_time(t, rows[:, -3]))

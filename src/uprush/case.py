@@ -48,9 +48,8 @@ class WaveSpec(_Section):
     settle_time: float = Field(3.0, ge=0.0, le=60.0, description="wait before the paddle starts (s)")
     settle_damping: float = Field(0.1, ge=0.0, le=10.0, description="velocity damping time while settling (s); 0 = off")
     settle_damping_time: Optional[float] = Field(
-        1.0, ge=0.0, le=60.0, description="how long the settling damping acts from t = 0 (s): it removes the "
-        "lattice's start-up transient, and the water then readjusts freely until the paddle starts, as in the "
-        "paper's 3 s wait",
+        None, ge=0.0, le=60.0, description="how long the settling damping acts from t = 0 (s); after it the water "
+        "moves freely until the paddle starts; default: the whole wait",
     )
 
     @model_validator(mode="before")

@@ -68,6 +68,7 @@ BAD = [
     ("diffusion-text", _toml({"physics": {"density_diffusion": "yes"}}), "physics.density_diffusion"),
     ("c0-too-slow", _toml({"physics": {"c0": 1.0}}), "physics.c0"),
     ("c0-factor", _toml({"physics": {"c0_factor": 1.0}}), "physics.c0_factor"),
+    ("c0-fourtakas-series", _toml({"physics": {"c0": 6.0, "density_diffusion": True}}), "7 g 2h / c0^2"),
     ("rho0-inf", _toml({"physics": {"rho0": math.inf}}), "physics.rho0"),
     ("g-nan", _toml({"physics": {"g": math.nan}}), "physics.g"),
     ("wall-ratio", _toml({"physics": {"wall_spacing_ratio": 10.0}}), "physics.wall_spacing_ratio"),

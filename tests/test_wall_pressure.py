@@ -144,3 +144,15 @@ def test_spray_leaving_an_adami_wall_stays_in_the_density_band():
                   np.array([nw], dtype=np.int32), np.arange(nw, dtype=np.int32)[None, :], prm, drho, acc, nnb)
             rho, pos = rho + dt * drho, pos + dt * vel
         assert (rho[0] > 0.8 * RHO0) == survives, rho[0] / RHO0
+
+
+def test_tait_root_series_matches_the_power():
+    """The Fourtakas hydrostatic density difference's (1 + x)^(1/7) - 1 within 3e-5 of the power (relative)
+    over |x| < 0.05, the range case.check allows."""
+    import numpy as np
+
+    from uprush.density_diffusion import tait_root_minus_one
+
+    for x in np.concatenate([np.linspace(-0.05, 0.05, 4001), [1e-9, -1e-9]]):
+        exact = (1.0 + x) ** (1.0 / 7.0) - 1.0
+        assert abs(tait_root_minus_one(x) - exact) <= 3e-5 * abs(exact)

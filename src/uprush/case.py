@@ -355,6 +355,13 @@ def check(case: Case) -> list[str]:
     if case.physics.c0 is not None and case.physics.c0 < 3.0 * u_ref:
         problems.append(f"physics.c0 = {case.physics.c0:g}: under 3 x the largest expected speed {u_ref:.3g} m/s, "
                         f"the fluid would compress by more than 10 %; allowed: >= {3 * u_ref:.3g} m/s")
+    c0 = case.physics.c0 or case.physics.c0_factor * u_ref
+    support = 2.0 * case.particles.h_factor * dx
+    if case.physics.density_diffusion and case.physics.diffusion_form == "fourtakas" and 7 * g * support > 0.05 * c0**2:
+        problems.append(f"physics.c0 = {c0:.3g} m/s: the Fourtakas diffusion's hydrostatic density difference across a "
+                        f"kernel support, 7 g 2h / c0^2 = {7 * g * support / c0**2:.3g}, must stay under 0.05 "
+                        f"(density_diffusion.tait_root_minus_one); allowed: c0 >= {math.sqrt(140 * g * support):.3g} m/s "
+                        "(physics.c0 or physics.c0_factor), or physics.diffusion_form = \"molteni-colagrossi\"")
     l1 = case.tank.l1 if case.tank.l1 is not None else auto_l1(H, D, g)
     x_end = piston_x(dx, case.particles.h_factor * dx) + l1 + height / math.tan(math.radians(beta))
     for i, xg in enumerate(case.output.gauges):

@@ -29,11 +29,19 @@ def molteni_colagrossi(r2, dz, F, rho_i, rho_j, m_j, prm):
 
 
 @nb.njit(inline="always", cache=True)
+def tait_root_minus_one(x):
+    """(1 + x)^(1/7) - 1 by its Taylor series to x^3: relative error below 3e-5 for |x| < 0.05 (a pair
+    within 2h has |x| = 7 g |z_ij| / c0^2, which ``case.check`` keeps below 0.05).  The power itself,
+    or a branch to it, keeps the compiler from vectorising the pair loop and doubles a step's cost."""
+    return x * (1.0 / 7.0 + x * (-3.0 / 49.0 + x * (13.0 / 343.0)))
+
+
+@nb.njit(inline="always", cache=True)
 def fourtakas(r2, dz, F, rho_i, rho_j, m_j, prm):
     """Fourtakas diffusive flux of pair (i, j): Molteni-Colagrossi on the density less its hydrostatic part."""
     h = prm[P.H]
     rho0 = prm[P.RHO0]
-    dyn = rho_i - rho_j + rho0 * ((1.0 - rho0 * prm[P.GZ] * dz / prm[P.TAIT_B]) ** (1.0 / 7.0) - 1.0)
+    dyn = rho_i - rho_j + rho0 * tait_root_minus_one(-rho0 * prm[P.GZ] * dz / prm[P.TAIT_B])
     return prm[P.DELTA] * h * prm[P.C0] * (m_j / rho_j) * 2.0 * dyn * F * r2 / (r2 + 0.01 * h * h)
 
 

@@ -18,9 +18,9 @@ def demo(tmp_path_factory):
     return out, json.loads((out / "summary.json").read_text())
 
 
-@pytest.mark.xfail(reason="known defect: the 2-D demo at dx = 0.02 (H = 2 dx) gives R/D = 0.2428 (0.4.0 and 0.5.0), "
-                   "25 % under the paper's 3-D 0.3221 and 8 % under the run-up law's 0.264; the settling protocol alone "
-                   "moves it over 0.243-0.286 (README, Validation status)", strict=False)
+@pytest.mark.xfail(reason="known defect: the 2-D demo at dx = 0.02 (H = 2 dx) gives R/D = 0.2608 (0.5.0, fresh clone; "
+                   "0.2428 in 0.4.0, a round-off change apart), 19 % under the paper's 3-D 0.3221; the settling protocol "
+                   "alone moves it over 0.243-0.286 (README, Validation status)", strict=False)
 def test_runup_matches_paper(demo):
     _, s = demo
     assert s["R_over_D"] == pytest.approx(PAPER_R_OVER_D, rel=0.15)

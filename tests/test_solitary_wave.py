@@ -55,7 +55,7 @@ def test_celerity(wave_run, request):
     if request.node.callspec.params["wave_run"] == "monaghan-kajtar":
         request.applymarker(pytest.mark.xfail(strict=False, reason=(
             "known defect: on MK walls at h = 1.3 dx the crest travels at -4.7 to -5.0 % of sqrt(g (D + H)), at the 5 % "
-            "limit; -3.3 % at h = 1.5 dx (the 2.6 % short lattice gradient at 1.3 dx, test_kernels), -0.5 % on Adami "
+            "limit (it passes or not with the floating-point state earlier tests leave); -3.3 % at h = 1.5 dx (the 2.6 % short lattice gradient at 1.3 dx, test_kernels), -0.5 % on Adami "
             "walls at h = 1.5 dx (measured with this test's run)")))
     model, rows = wave_run
     t = rows[:, 0]

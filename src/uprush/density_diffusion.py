@@ -32,7 +32,7 @@ def molteni_colagrossi(r2, dz, F, rho_i, rho_j, m_j, prm):
 def tait_root_minus_one(x):
     """(1 + x)^(1/7) - 1 by its Taylor series to x^3: relative error below 3e-5 for |x| < 0.05 (a pair
     within 2h has |x| = 7 g |z_ij| / c0^2, which ``case.check`` keeps below 0.05).  The power itself,
-    or a branch to it, keeps the compiler from vectorising the pair loop and doubles a step's cost."""
+    or a branch to it, doubled a step's cost (measured; likely by keeping the pair loop scalar)."""
     return x * (1.0 / 7.0 + x * (-3.0 / 49.0 + x * (13.0 / 343.0)))
 
 

@@ -31,6 +31,16 @@ def test_not_breaking(demo):
     assert s["breaking"] == "none"
 
 
+def test_water_nearly_at_rest_when_the_paddle_starts(demo):
+    """The settled tank's kinetic energy at the paddle start is under 1 % of the solitary wave's energy,
+    E = 8 / (3 sqrt 3) rho g H^(3/2) D^(3/2) per unit width (Munk 1949), 30.6 J here (measured 0.14 J)."""
+    _, s = demo
+    c = s["case"]
+    D, H = c["tank"]["depth"], c["wave"]["height_ratio"] * c["tank"]["depth"]
+    energy = 8.0 / (3.0 * 3.0**0.5) * c["physics"]["rho0"] * c["physics"]["g"] * H**1.5 * D**1.5
+    assert 0.0 <= s["kinetic_at_paddle_start_J"] < 0.01 * energy
+
+
 def test_runup_physical(demo):
     """The run-up is positive and, for this non-breaking wave, below twice the run-up law (Eq. 18)."""
     _, s = demo

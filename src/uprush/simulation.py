@@ -373,6 +373,13 @@ class Simulation:
             output.write_points_vtu(self.out_dir / "last_good.vtu", pos, self._particle_fields(vel, rho, ids))
         self.write_outputs(self.summary(status="failed", reason=err.diagnosis))
 
+    def _kinetic_at(self, t: float) -> float:
+        """Kinetic energy (J, per metre of width in 2-D) at the last sample at or before ``t`` (nan if none):
+        at the paddle start it says how still the settled water is (on MK walls it is not: README)."""
+        k = self.header.index("kinetic")
+        before = [r[k] for r in self.rows if r[0] <= t + 1e-12]
+        return float(before[-1]) if before else float("nan")
+
     def summary(self, status: str = "completed", reason: dict | None = None) -> dict:
         m = self.model
         D = self.case.tank.depth
@@ -394,6 +401,7 @@ class Simulation:
             "x_runup_body_m": self.runup_body.x_R,
             "t_runup_rest_s": t_rest,
             "shoreline_rest_offset_m": z_rest - D,
+            "kinetic_at_paddle_start_J": self._kinetic_at(m.wave.t_start),
             "u_max": self.u_max[0],
             "t_u_max_s": self.u_max[1],
             "omega_max": self.omega_max[0],

@@ -28,10 +28,8 @@ import numba
 import numpy as np
 
 from uprush import case
-from uprush.droplets import full_support
 from uprush.model import Model
-from uprush import params as P
-from uprush.runup import RunupGauge
+from uprush.simulation import Simulation
 
 
 def wall_pairs(m):
@@ -44,18 +42,13 @@ def wall_pairs(m):
 
 
 def gauges_ms_per_step(m, steps):
-    """Wall milliseconds per step of the two run-up gauges' updates (after a compiling call)."""
-    nmin = m.case.min_neighbours
-    paper = RunupGauge(m.case.tank.depth, nmin)
-    body = RunupGauge(m.case.tank.depth, nmin, min_piece=full_support(m.case.particles.h_factor, m.dim))
-    radius = 2.0 * m.prm[P.H]
+    """Wall milliseconds per step of a run's two run-up gauge updates (after a compiling call)."""
+    sim = Simulation(m)
     for _ in range(2):
-        paper.update(m.t, m.pos, m.nnb)
-        body.update(m.t, m.pos, m.nnb, m.nlist, radius)
+        sim.update_runup()
     t0 = time.perf_counter()
     for _ in range(steps):
-        paper.update(m.t, m.pos, m.nnb)
-        body.update(m.t, m.pos, m.nnb, m.nlist, radius)
+        sim.update_runup()
     return (time.perf_counter() - t0) / steps * 1e3
 
 

@@ -324,6 +324,16 @@ class Resolved:
         return asdict(self)
 
 
+def speeds(case: Case) -> tuple[float, float]:
+    """(u_ref, c0): the largest expected speed, the wave celerity sqrt(g (D + H)) or the ballistic speed
+    sqrt(2 g R) to climb the expected run-up, and the sound speed, physics.c0 or c0_factor u_ref."""
+    D, g = case.tank.depth, case.physics.g
+    H = case.wave.height_ratio * D
+    R_exp = expected_runup(case.wave.height_ratio, case.tank.beach_angle_deg)
+    u_ref = max(math.sqrt(g * (D + H)), math.sqrt(2.0 * g * R_exp * D))
+    return u_ref, case.physics.c0 or case.physics.c0_factor * u_ref
+
+
 def check(case: Case) -> list[str]:
     """Problems that involve several fields (the wave, the tank and the resolution), one message each."""
     D = case.tank.depth
@@ -351,11 +361,10 @@ def check(case: Case) -> list[str]:
     if case.tank.l1 is not None and case.tank.l1 < wave.travel + 4 * dx:
         problems.append(f"tank.l1 = {case.tank.l1:g}: the wave cannot fit the tank, the paddle travels "
                         f"{wave.travel:.3g} m; allowed: >= {wave.travel + 4 * dx:.3g} m (paddle travel + 4 dx)")
-    u_ref = max(math.sqrt(g * (D + H)), math.sqrt(2.0 * g * expected_runup(case.wave.height_ratio, beta) * D))
+    u_ref, c0 = speeds(case)
     if case.physics.c0 is not None and case.physics.c0 < 3.0 * u_ref:
         problems.append(f"physics.c0 = {case.physics.c0:g}: under 3 x the largest expected speed {u_ref:.3g} m/s, "
                         f"the fluid would compress by more than 10 %; allowed: >= {3 * u_ref:.3g} m/s")
-    c0 = case.physics.c0 or case.physics.c0_factor * u_ref
     support = 2.0 * case.particles.h_factor * dx
     if case.physics.density_diffusion and case.physics.diffusion_form == "fourtakas" and 7 * g * support > 0.05 * c0**2:
         problems.append(f"physics.c0 = {c0:.3g} m/s: the Fourtakas diffusion's hydrostatic density difference across a "
@@ -401,9 +410,7 @@ def resolve(case: Case) -> Resolved:
     beta = case.tank.beach_angle_deg
     R_law = runup_law(case.wave.height_ratio, beta)
     R_exp = expected_runup(case.wave.height_ratio, beta)
-    # largest expected speed: the wave celerity, or the ballistic speed to climb the run-up
-    u_ref = max(math.sqrt(g * (D + H)), math.sqrt(2.0 * g * R_exp * D))
-    c0 = case.physics.c0 or case.physics.c0_factor * u_ref
+    u_ref, c0 = speeds(case)
     mk_k, offset = wall_k(case, u_ref, c0)
     l1 = case.tank.l1 if case.tank.l1 is not None else auto_l1(H, D, g)
     l1 = math.ceil(l1 / dx - 1e-9) * dx

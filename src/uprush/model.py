@@ -12,10 +12,10 @@ Two force evaluations per step.  Time step (Monaghan 1992; Morris et al. 1997):
 While the water settles before the paddle starts, velocities are damped,
 v <- v exp(-dt / tau) after each step (dynamic relaxation, ``wave.settle_damping``):
 the fluid relaxes to the gaps the wall forces impose without sloshing.  The damping
-acts until ``wave.settle_damping_time`` (default: the whole wait); damped motion is
-overdamped, so the thin shoreline wedge on an MK beach is still creeping towards its
-free equilibrium (about 1 dx higher) when the damping stops, and a free interval
-before the paddle starts lets it get there.
+acts until ``wave.settle_damping_time`` (default: the whole wait).  On MK walls the
+damped state is not the free equilibrium: released, the water sloshes again (measured:
+about 2 J in the demo tank, the shoreline swinging ~1 dx with a ~5 s period), whether
+the damping stops at the paddle start or before it.
 
 The model knows no workflow: ``Simulation`` decides when to sample and write.
 """

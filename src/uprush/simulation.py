@@ -323,8 +323,7 @@ class Simulation:
                     self._fail("position", str(err))
                 except FloatingPointError as err:  # the step outran the Verlet-list skin
                     self._fail("time step", str(err))
-                self.runup.update(m.t, m.pos, m.nnb)
-                self.runup_body.update(m.t, m.pos, m.nnb, m.nlist, 2.0 * m.prm[P.H])
+                self.update_runup()
                 if self.next_profile < len(self.profile_times) and m.t >= self.profile_times[self.next_profile]:
                     self.record_profile()
                 if bar:
@@ -372,6 +371,12 @@ class Simulation:
             t, pos, vel, rho, ids = self._good
             output.write_points_vtu(self.out_dir / "last_good.vtu", pos, self._particle_fields(vel, rho, ids))
         self.write_outputs(self.summary(status="failed", reason=err.diagnosis))
+
+    def update_runup(self):
+        """Measure the shoreline with both run-up gauges (the paper's and the body of water's); every step."""
+        m = self.model
+        self.runup.update(m.t, m.pos, m.nnb)
+        self.runup_body.update(m.t, m.pos, m.nnb, m.nlist, 2.0 * m.prm[P.H])
 
     def _kinetic_at(self, t: float) -> float:
         """Kinetic energy (J, per metre of width in 2-D) at the last sample at or before ``t`` (nan if none):

@@ -55,6 +55,15 @@ row slides up at 0.2-0.28 m/s and returns seaward at the surface near the shorel
 and the tank never comes to rest (kinetic energy 1-2 J; the wave carries ~30 J).
 A wall friction of 0.1 holds the row but not the water (0.5-0.9 J) and takes a quarter
 off the demo's run-up (R/D 0.199 against 0.261), so it is not the default.
+Two other remedies were measured and dropped (0.5.2, same release test, 3 s of damped
+settling, kinetic energy 1.0-1.2 J at t = 5-7 s without them): water over the beach laid on a
+lattice aligned with the slope (the row is then parallel to the rows above it): 1.0-1.1 J, the
+same; and K proportional to the load, K_g + K_h (D - z_i) (K_g holds gravity, K_h the one-sided
+pressure at the particle's still-water depth, 1/34 of the constant K at the shoreline): the bed
+row slides *down* the slope at 0.25 m/s instead (1.0-1.2 J), the shoreline settles 1.5 cm low,
+and with the wave the thin run-up film, held by K_g alone, went through the beach.  (K from the
+particle's own pressure is unstable: moving towards the wall lowers p_i and so the push, by
+~c0^2 / (g D) ~ 100 times the geometric stiffness; the tank gained 40 J in 1 s.)
 """
 
 import numpy as np

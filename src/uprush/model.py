@@ -5,7 +5,10 @@
                 rho^{n+1} = rho^n + dt D*
 
 (the corrector's half step followed by the extrapolation f^{n+1} = 2 f^{n+1/2} - f^n).
-Two force evaluations per step.  Time step (Monaghan 1992; Morris et al. 1997):
+Two force evaluations per step.  The SPS stress needs a velocity-gradient pass of its
+own; it is computed once per step, at the midpoint, and the predictor uses the one of
+the step before (t^n - dt/2): an O(dt) error in the predictor's rates only, which
+changes the midpoint state by O(dt^2), so the scheme stays second order.  Time step (Monaghan 1992; Morris et al. 1997):
 
     dt = min(CFL h / (c0 + |v|_max), CFL sqrt(h / |a|_max), 0.125 h^2 / (nu + nu_t,max)).
 
@@ -122,6 +125,8 @@ class Model:
         """Everything a checkpoint needs to continue this model exactly."""
         d = {name: getattr(self, name) for name in self.STATE}
         d.update(t=self.t, steps=self.steps, nu_t_max=self.nu_t_max)
+        if self.sps:
+            d["tau"] = self.tau  # the SPS stress of the last midpoint, which the next predictor uses
         return d
 
     def set_state(self, d: dict):
@@ -136,7 +141,11 @@ class Model:
                 raise ValueError(f"checkpoint has {new.shape[0]} {name} rows, this case builds {old.shape[0]}")
             setattr(self, name, new)
         self.t, self.steps, self.nu_t_max = float(d["t"]), int(d["steps"]), float(d["nu_t_max"])
+        if self.sps and "tau" in d:
+            self.tau = np.asarray(d["tau"], dtype=float)
         self._index()
+        if self.sps and "tau" not in d:  # a checkpoint of uprush < 0.5.2: the stress at its state
+            self.nu_t_max = sps_stress(self.compute_gradient(self.pos, self.vel, self.rho), self.rho, self.prm, self.tau)
 
     # -- geometry ---------------------------------------------------------
     @property
@@ -182,7 +191,7 @@ class Model:
         stays under the skin: ``step`` rebuilds before either can happen.
         """
         _, order, self.cstart = bin_particles(self.pos_built, self.grid)
-        for name in FLUID_ARRAYS:
+        for name in FLUID_ARRAYS + (("tau",) if self.sps else ()):
             setattr(self, name, getattr(self, name)[order])
         _, worder, self.wstart = bin_particles(self.wpos_built, self.grid)
         for name in WALL_ARRAYS:
@@ -213,10 +222,11 @@ class Model:
         )
         return self.grad
 
-    def evaluate(self, pos, vel, rho, t):
-        """Rates (drho, acc, nnb) for the given fluid state at time t."""
+    def evaluate(self, pos, vel, rho, t, stress=True):
+        """Rates (drho, acc, nnb) for the given fluid state at time t; with SPS and ``stress`` also the SPS
+        stress of that state first (without: the stress last computed)."""
         self._move_piston(t)
-        if self.sps:
+        if self.sps and stress:
             self.compute_gradient(pos, vel, rho)
             self.nu_t_max = sps_stress(self.grad, rho, self.prm, self.tau)
         p = self.pressure(rho)
@@ -261,7 +271,7 @@ class Model:
                 f"at {self.pos[i].round(4).tolist()}) {dt * vmax:.3g} m in one step, more than the Verlet-list skin "
                 f"{self.skin:.3g} m; lower time.cfl (or time.fixed_dt)"
             )
-        self.evaluate(self.pos, self.vel, self.rho, t)
+        self.evaluate(self.pos, self.vel, self.rho, t, stress=False)
         pos_h = self.pos + 0.5 * dt * self.vel
         vel_h = self.vel + 0.5 * dt * self.acc
         rho_h = self.rho + 0.5 * dt * self.drho

@@ -34,6 +34,10 @@ from .figures import paddle_figure
 from .runup import RunupGauge, rest_referenced
 from .velocity_gradient import vorticity_magnitude
 
+#: the commit of the code this process runs, read when it was imported: a study's worker may run for
+#: hours while the checkout moves on, and a summary must name what computed it
+CODE_COMMIT = output.git_commit()
+
 DENSITY_BAND = (0.8, 1.25)  # rho / rho0 outside this band is unphysical for a weakly compressible run
 DT_COLLAPSE = 1e-3  # dt below this fraction of the first step means the run is blowing up
 DEFAULT_CHECKPOINT = checkpoint.Every(10.0, "min")
@@ -394,7 +398,7 @@ class Simulation:
         return {
             "status": status,
             "reason": reason,
-            "uprush": {"version": __version__, "commit": output.git_commit()},
+            "uprush": {"version": __version__, "commit": CODE_COMMIT},
             "R_over_D": R / D,
             "runup_m": R,
             "t_runup_s": self.runup.t_R,

@@ -281,3 +281,19 @@ def test_study_file_of_an_older_version_keeps_the_defaults_of_then(tmp_path):
     (tmp_path / "s" / study.STUDY_FILE).write_text(tomli_w.dumps(data))
     old, _ = study.read_study_file(tmp_path / "s")
     assert {p.case.wave.settle_damping for p in study.plan(old, 2, where).cases} == {0.1}
+
+
+def test_froude_similarity_pairs_cases_that_differ_only_in_depth():
+    """R/D = f(H/D, beta): the report sets side by side the cases that differ only in D, with the spread
+    (max - min) / mean of the model's and of the paper's values; a (H/D, beta) run at one depth is left out."""
+    from uprush import report
+
+    rows = [dict(H_over_D=0.2, beta_deg=20.0, depth_m=0.4, R_over_D=0.4922, paper_R_over_D=0.6172),
+            dict(H_over_D=0.2, beta_deg=20.0, depth_m=0.2, R_over_D=0.5, paper_R_over_D=0.4645),
+            dict(H_over_D=0.1, beta_deg=10.0, depth_m=0.4, R_over_D=0.25, paper_R_over_D=0.3)]
+    md = "\n".join(report.similarity(rows))
+    line = next(ln for ln in md.splitlines() if ln.startswith("| 0.2 "))
+    assert "0.2 / 0.4" in line and "0.5 / 0.4922" in line and "0.4645 / 0.6172" in line
+    assert "| 1.572 |" in line and "| 28.23 |" in line  # 0.0078 / 0.4961, 0.1527 / 0.5409
+    assert "| 0.1 " not in md
+    assert report.similarity(rows[2:]) == []

@@ -203,6 +203,7 @@ def parameter(s: _Study, out: Path, vfolder) -> str:
     if diffs:
         md += ["", f"Non-breaking cases with H ≥ 4Δ: **{len(diffs)}**, mean |diff| **{np.mean(diffs):.1f} %**, "
                f"max {np.max(diffs):.1f} %, {sum(d <= 20 for d in diffs)} within 20 % of Table 2."]
+    md += similarity([r for r in t2 if r["status"] == "done"])
     if s.plan.skipped:
         md += ["", "Skipped (not resolvable at this spacing):", ""]
         md += [f"* `{label}`: {why}" for label, why in s.plan.skipped]
@@ -214,6 +215,35 @@ def parameter(s: _Study, out: Path, vfolder) -> str:
     if fig5:
         md += ["", fig5]
     return "\n".join(md)
+
+
+def similarity(rows) -> list[str]:
+    """Froude similarity: the inviscid long-wave problem has R/D = f(H/D, beta) alone, so cases that differ
+    only in D must give the same R/D.  For each (H/D, beta) run at more than one depth, the spread
+    (max - min) / mean of the model's R/D and of the paper's; Markdown lines (none without such pairs)."""
+    groups: dict[tuple, list] = {}
+    for r in rows:
+        groups.setdefault((r["H_over_D"], r["beta_deg"]), []).append(r)
+    table = []
+    for (hd, beta), rs in sorted(groups.items()):
+        if len({r["depth_m"] for r in rs}) < 2:
+            continue
+        rs = sorted(rs, key=lambda r: r["depth_m"])
+        model = np.array([r["R_over_D"] for r in rs])
+        paper = np.array([r["paper_R_over_D"] for r in rs])
+        table.append([hd, beta, " / ".join(f"{r['depth_m']:g}" for r in rs),
+                      " / ".join(f"{v:.4g}" for v in model), 100 * np.ptp(model) / model.mean(),
+                      " / ".join(f"{v:.4g}" for v in paper), 100 * np.ptp(paper) / paper.mean()])
+    if not table:
+        return []
+    return ["", "Froude similarity (R/D depends on H/D and β alone, up to viscous scale effects): cases that differ "
+            "only in D.", "",
+            _md_table(["H/D", "β (°)", "D (m)", "R/D", "spread %", "paper R/D", "paper spread %"], table), "",
+            "Where the paper's two values differ by more than 40 %, no model that obeys the similarity can be within "
+            "20 % of both. The paper says it ran its simulations at Δ = 0.02 m (after its Table 1), so its shallower "
+            "tanks had fewer particles per depth, and its own Table 1 loses 15 % of R/D at D/Δ = 13; where this study "
+            "scales Δ with D, a pair is the same dimensionless computation but for the laminar ν, and its spread is "
+            "the run-to-run noise."]
 
 
 def _fig3(s, out):

@@ -8,7 +8,8 @@
 Two force evaluations per step.  The SPS stress needs a velocity-gradient pass of its
 own; it is computed once per step, at the midpoint, and the predictor uses the one of
 the step before (t^n - dt/2): an O(dt) error in the predictor's rates only, which
-changes the midpoint state by O(dt^2), so the scheme stays second order.  Time step (Monaghan 1992; Morris et al. 1997):
+changes the midpoint state by O(dt^2), so the scheme stays second order.
+Time step (Monaghan 1992; Morris et al. 1997):
 
     dt = min(CFL h / (c0 + |v|_max), CFL sqrt(h / |a|_max), 0.125 h^2 / (nu + nu_t,max)).
 

@@ -13,7 +13,10 @@ from . import params as P
 from .kernels import wendland_f
 
 
-@nb.njit(cache=True, parallel=True, fastmath=True)
+# Not cached: numba's cached build of this loop gives results that differ in the last bits from a
+# fresh compile (measured; the other cached loops agree bit for bit), so a first run on a new machine and
+# its repeat diverged (demo R/D 0.2694 against 0.2788).  Compiling it in each process costs ~1 s.
+@nb.njit(parallel=True, fastmath=True)
 def velocity_gradient(pos, vel, vol, ncount, nidx, prm, grad):
     """Fill ``grad[i, a, b] = d u_a / d x_b`` for every fluid particle (volumes ``vol``) from its Verlet list."""
     h = prm[P.H]

@@ -1,0 +1,31 @@
+"""The same case gives the same particles bit for bit whether numba compiles the loops afresh or loads them
+from its cache: a first run on a new machine and its repeat must agree (the cached build of the velocity
+gradient did not, and the demo's R/D went from 0.2694 to 0.2788 between the two)."""
+
+import os
+import subprocess
+import sys
+
+SCRIPT = """
+import copy, hashlib, numpy as np
+from uprush import case
+from uprush.model import Model
+from conftest import TINY
+tiny = copy.deepcopy(TINY)
+tiny["wave"]["settle_time"] = 0.0  # the paddle moves at once: velocity gradients from the first step
+m = Model(case.from_dict(tiny))
+for _ in range(30):
+    m.step(m.stable_dt())
+print(hashlib.md5(m.pos.tobytes() + m.vel.tobytes() + m.rho.tobytes()).hexdigest())
+"""
+
+
+def test_cold_and_warm_numba_cache_give_the_same_run(tmp_path):
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "numba-cache")}  # empty: the first run compiles
+    runs = [subprocess.run([sys.executable, "-c", SCRIPT], cwd=os.path.dirname(__file__), env=env,
+                           capture_output=True, text=True, timeout=600) for _ in range(2)]
+    for r in runs:
+        assert r.returncode == 0, r.stderr[-2000:]
+    assert any((tmp_path / "numba-cache").rglob("*.nbi")), "the first run wrote no cache: nothing was compared"
+    cold, warm = (r.stdout.strip().splitlines()[-1] for r in runs)
+    assert cold == warm

@@ -7,7 +7,7 @@ import subprocess
 import sys
 
 SCRIPT = """
-import copy, hashlib, numpy as np
+import copy, hashlib
 from uprush import case
 from uprush.model import Model
 from conftest import TINY

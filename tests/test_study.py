@@ -261,6 +261,17 @@ def test_set_overrides_every_case_and_is_kept_with_the_study(tmp_path, four):
     assert not (tmp_path / "o").exists()
 
 
+def test_set_wins_over_the_studys_per_dimension_settings():
+    """--set particles.spacing=0.03 reaches every 3-D parameter case, although the study file sets the
+    spacing in [dim3] (0.02 m); before 0.5.3 the study's value won silently."""
+    spec, where = study.load("parameter")
+    assert spec.dim3["particles.spacing"] == 0.02
+    spec = study.with_settings(spec, ["particles.spacing=0.03"])
+    plan = study.plan(spec, 3, where)
+    assert {p.case.particles.spacing for p in plan.cases} == {0.03}
+    assert {p.case.particles.spacing for p in study.plan(spec, 2, where).cases} == {0.03}
+
+
 def test_study_file_of_an_older_version_keeps_the_defaults_of_then(tmp_path):
     """A study.toml written before 0.5.1 (no version in it) is read with the settling damping it meant
     (0.1 s, the default then), so its report finds its results; one written now records the version and

@@ -129,14 +129,21 @@ def load(name_or_path: str | Path) -> tuple[StudySpec, Path | None]:
 
 
 def with_settings(spec: StudySpec, settings: list[str]) -> StudySpec:
-    """The study with ``section.key=value`` overrides (TOML values, bare strings allowed) added to its [set]."""
+    """The study with ``section.key=value`` overrides (TOML values, bare strings allowed) that win over the
+    study's own: added to its [set] and to every per-dimension table (the study's and each case's), which
+    ``plan`` applies last."""
     extra = {}
     for item in settings:
         if "=" not in item:
             raise StudyError([f"--set {item!r}: expected section.key=value, e.g. physics.walls=adami"])
         key, text = item.split("=", 1)
         extra[key.strip()] = case_mod.parse_value(text.strip())
-    return spec.model_copy(update={"set": {**spec.set, **extra}}) if extra else spec
+    if not extra:
+        return spec
+    cases = [entry.model_copy(update={"dim2": {**entry.dim2, **extra}, "dim3": {**entry.dim3, **extra}})
+             for entry in spec.case]
+    return spec.model_copy(update={"set": {**spec.set, **extra}, "dim2": {**spec.dim2, **extra},
+                                   "dim3": {**spec.dim3, **extra}, "case": cases})
 
 
 def _label(settings: dict) -> str:

@@ -25,6 +25,18 @@ Shadloo et al. attribute the two constants the other way round; but the
 lower threshold must be the washback one, since the laboratory data of the
 1:19.85 beach break in backwash from H/D = 0.044 and during run-up from 0.055
 (both above both limits, 0.017 and 0.030, in the same order).
+
+Fully nonlinear potential-flow computations of solitary waves on plane slopes
+(Grilli, Svendsen & Subramanya 1997, J. Waterw. Port Coast. Ocean Eng. 123,
+102-112) classify the *incoming* wave by the slope parameter
+
+    S0 = 1.521 tan(beta) / sqrt(H/D):
+
+no breaking for S0 > 0.37, surging 0.30-0.37, plunging 0.025-0.30, spilling
+below.  On the paper's steep beaches it predicts no breaking during run-up at
+all (S0 >= 0.63 on 20 deg for any solitary wave, H/D <= 0.78), where the paper
+reports run-up breaking from H/D = 0.6; a wave that runs up unbroken can still
+break in its backwash, which S0 does not describe.
 """
 
 import numba as nb
@@ -41,6 +53,22 @@ def washback_limit(beta_deg):
 def runup_breaking_limit(beta_deg):
     """H/D = 0.8183 cot(beta)^(-10/9) (Synolakis 1987): above it a wave breaks during run-up."""
     return 0.8183 * (1.0 / np.tan(np.radians(beta_deg))) ** (-10.0 / 9.0)
+
+
+def slope_parameter(beta_deg, height_ratio):
+    """S0 = 1.521 tan(beta) / sqrt(H/D) of Grilli et al. (1997)."""
+    return 1.521 * np.tan(np.radians(beta_deg)) / np.sqrt(height_ratio)
+
+
+def grilli_type(beta_deg, height_ratio) -> str:
+    """Breaker type of the incoming wave from S0 (Grilli et al. 1997): none, surging, plunging or spilling."""
+    s0 = slope_parameter(beta_deg, height_ratio)
+    return "none" if s0 > 0.37 else "surging" if s0 > 0.30 else "plunging" if s0 > 0.025 else "spilling"
+
+
+def grilli_limit(beta_deg, s0):
+    """H/D at which S0 equals ``s0`` on a beach of angle beta: (1.521 tan(beta) / s0)^2."""
+    return (1.521 * np.tan(np.radians(beta_deg)) / s0) ** 2
 
 
 @nb.njit(cache=True)

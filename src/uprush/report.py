@@ -34,7 +34,7 @@ import numpy as np  # noqa: E402
 from . import __version__, output, richardson, validation  # noqa: E402
 from . import case as case_mod  # noqa: E402
 from . import study as study_mod  # noqa: E402
-from .breaking import runup_breaking_limit, washback_limit  # noqa: E402
+from .breaking import grilli_limit, grilli_type, runup_breaking_limit, slope_parameter, washback_limit  # noqa: E402
 from .tank import runup_law  # noqa: E402
 
 DPI = 80
@@ -279,10 +279,10 @@ def _fig4(s, out, md):
     if len(br) >= 2:
         b, loga = np.polyfit(np.log([r["H_over_D"] for r in br]), np.log([r["R_over_D"] for r in br]), 1)
         ax.loglog(hd, math.exp(loga) * hd**b, "r-", lw=1, label=f"fit: {math.exp(loga):.3f} (H/D)^{b:.3f}")
-        md.append(f"Fit to the {len(br)} runs breaking during run-up: **R/D = {math.exp(loga):.3f} (H/D)^{b:.3f}** "
+        md.append(f"\nFit to the {len(br)} runs breaking during run-up: **R/D = {math.exp(loga):.3f} (H/D)^{b:.3f}** "
                   "(paper, Eq. 22: 3.149 (H/D)^0.51).")
     else:
-        md.append(f"Only {len(br)} run(s) broke during run-up: too few for the Eq. 22 fit.")
+        md.append(f"\n{len(br)} run(s) broke during run-up: too few for the Eq. 22 fit.")
     ax.set_xlabel("H/D")
     ax.set_ylabel("R/D")
     ax.legend(fontsize=7)
@@ -300,6 +300,9 @@ def _regime_map(s, out):
     beta = np.degrees(np.arctan(1 / cot))
     ax.plot(cot, washback_limit(beta), "k--", lw=0.8, label="0.479 cot^(-10/9)")
     ax.plot(cot, runup_breaking_limit(beta), "k-", lw=0.8, label="0.8183 cot^(-10/9)")
+    ax.plot(cot, grilli_limit(beta, 0.37), "b:", lw=0.8, label="Grilli et al. 1997: S0 = 0.37 (breaks above)")
+    ax.plot(cot, grilli_limit(beta, 0.30), "b-.", lw=0.8, label="S0 = 0.30 (plunges above)")
+    ax.set_ylim(top=1.0)
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("cot β")
@@ -318,19 +321,33 @@ def _breaking_section(s, out) -> str:
         wash = [r["H_over_D"] for r in rr if r["breaking"] in ("washback", "runup")]
         run = [r["H_over_D"] for r in rr if r["breaking"] == "runup"]
         rows.append([b, max([r["H_over_D"] for r in rr if r["breaking"] == "none"], default=None),
-                     min(wash, default=None), min(run, default=None), washback_limit(b), runup_breaking_limit(b)])
+                     min(wash, default=None), min(run, default=None), washback_limit(b), runup_breaking_limit(b),
+                     grilli_limit(b, 0.37), grilli_limit(b, 0.30)])
     lines.append(_md_table(["β (°)", "largest non-breaking H/D", "first breaking H/D", "first run-up breaking H/D",
-                            "Eq. 0.479 cot^-10/9", "Eq. 0.8183 cot^-10/9"], rows))
-    lines += ["", "The paper found breaking in washback from H/D > 0.2 and during run-up from H/D > 0.6."]
+                            "Eq. 19: 0.479 cot^-10/9", "Eq. 20: 0.8183 cot^-10/9", "Grilli S0 = 0.37",
+                            "Grilli S0 = 0.30"], rows))
+    lines += ["", "The paper found breaking in washback from H/D > 0.2 and during run-up from H/D > 0.6. "
+              "Grilli, Svendsen & Subramanya (1997; fully nonlinear potential flow) classify the incoming wave by "
+              "S0 = 1.521 tan β / √(H/D): no breaking above 0.37, surging 0.30-0.37, plunging below 0.30; on a 20° "
+              "beach S0 stays above 0.63 for every solitary wave (H/D ≤ 0.78), so none should break during "
+              "run-up. Each case against it:", ""]
+    lines.append(_md_table(["case", "S0", "Grilli type", "model regime", "t_break (s)", "t_runup (s)"],
+                           [[r["label"], slope_parameter(r["beta_deg"], r["H_over_D"]),
+                             grilli_type(r["beta_deg"], r["H_over_D"]), r["breaking"], r.get("t_break_s"),
+                             r.get("t_runup_s")]
+                            for r in sorted(s.done, key=lambda r: (r["beta_deg"], r["H_over_D"]))
+                            if r["breaking"] != "none" or grilli_type(r["beta_deg"], r["H_over_D"]) != "none"]))
     return "\n".join(lines)
 
 
 def _fig5(s, out) -> str | None:
-    """Particles of the breaking case closest to the paper's Fig. 5 (H/D = 0.65, beta = 20 deg)."""
-    cands = [r for r in s.done if r["breaking"] == "runup"]
+    """Particles of the case closest to the paper's Fig. 5 wave (H/D = 0.65, D = 0.4 m, beta = 20 deg), whatever
+    regime the model finds for it (the caption says which), among the cases with H/D >= 0.5."""
+    cands = [r for r in s.done if r["H_over_D"] >= 0.5]
     if not cands:
         return None
-    r = min(cands, key=lambda r: abs(r["H_over_D"] - 0.65) + abs(r["beta_deg"] - 20) / 100)
+    r = min(cands, key=lambda r: abs(r["H_over_D"] - 0.65) + abs(r["beta_deg"] - 20) / 100
+            + abs(r["depth_m"] - 0.4))
     d = study_mod.case_dir(s.dir, s.case_of(r))
     pvd = d / "particles.pvd"
     if not pvd.exists():
@@ -362,8 +379,11 @@ def _fig5(s, out) -> str | None:
     fig.savefig(buf, format="png", dpi=DPI)
     plt.close(fig)
     output.atomic_write_bytes(out / name, buf.getvalue())
-    return (f"Fig. 5 from case `{r['label']}` (snapshots every {s.case_of(r).case.output.snapshot_interval:g} s, "
-            f"the nearest to each of the paper's t*):\n\n![fig5]({name})")
+    regime = {"none": "does not break", "washback": f"breaks in the washback (t = {r['t_break_s']:.2f} s)",
+              "runup": f"breaks during run-up (t = {r['t_break_s']:.2f} s)"}[r["breaking"]]
+    return (f"Fig. 5 from case `{r['label']}`, which in the model {regime}; the paper's wave breaks during run-up. "
+            f"Snapshots every {s.case_of(r).case.output.snapshot_interval:g} s, the nearest to each of the paper's "
+            f"t*:\n\n![fig5]({name})")
 
 
 # -- viscosity ---------------------------------------------------------------

@@ -1,0 +1,62 @@
+"""Breaking: the overturning detector on made-up free surfaces, and the theoretical limits."""
+
+import numpy as np
+import pytest
+
+from uprush import breaking
+
+DX = 0.02
+
+
+def _lattice(x0, x1, z0, z1):
+    x, z = np.meshgrid(np.arange(x0, x1, DX) + DX / 2, np.arange(z0, z1, DX) + DX / 2, indexing="ij")
+    return np.column_stack([x.ravel(), np.zeros(x.size), z.ravel()])
+
+
+def _detect(pos):
+    det = breaking.BreakingDetector(DX, 0.0, 2.0, 0.0, 1.0)
+    det.update(1.0, pos, np.full(len(pos), 20))
+    return det
+
+
+def test_a_flat_layer_and_a_steep_front_do_not_overturn():
+    layer = _lattice(0.0, 1.0, 0.0, 0.2)
+    step = np.vstack([layer, _lattice(0.0, 0.5, 0.2, 0.4)])  # a bore front: vertical, no air under water
+    assert _detect(layer).t_break is None
+    assert _detect(step).t_break is None
+
+
+def test_a_jet_over_air_is_found_where_it_is():
+    """A 4 dx thick jet 4 dx above the water (the plunging lip of a breaker) is found at its x, top at z 0.35."""
+    water = _lattice(0.0, 1.0, 0.0, 0.2)
+    jet = _lattice(0.6, 0.8, 0.28, 0.36)
+    det = _detect(np.vstack([water, jet]))
+    assert det.t_break == 1.0
+    x, z = det.where
+    assert 0.6 <= x <= 0.8 and z == pytest.approx(0.35, abs=DX)
+    assert det.regime(t_runup=2.0) == "runup" and det.regime(t_runup=0.5) == "washback"
+
+
+def test_spray_does_not_count():
+    """Particles with fewer than 4 fluid neighbours (spray) above the water are not a jet."""
+    water = _lattice(0.0, 1.0, 0.0, 0.2)
+    spray = _lattice(0.6, 0.8, 0.28, 0.36)
+    pos = np.vstack([water, spray])
+    nnb = np.r_[np.full(len(water), 20), np.full(len(spray), 2)]
+    det = breaking.BreakingDetector(DX, 0.0, 2.0, 0.0, 1.0)
+    det.update(1.0, pos, nnb)
+    assert det.t_break is None
+
+
+def test_limits():
+    """Eqs. 19-20 on the 1:19.85 beach give 0.017 and 0.030 (breaking docstring); Grilli's S0 inverts its limit,
+    and no solitary wave (H/D <= 0.78) reaches S0 = 0.37 on a 20 degree beach."""
+    beta = np.degrees(np.arctan(1 / 19.85))
+    assert breaking.washback_limit(beta) == pytest.approx(0.0173, abs=5e-4)
+    assert breaking.runup_breaking_limit(beta) == pytest.approx(0.0296, abs=5e-4)
+    for b in (5.0, 20.0):
+        hd = breaking.grilli_limit(b, 0.3)
+        assert breaking.slope_parameter(b, hd) == pytest.approx(0.3, rel=1e-12)
+    assert breaking.grilli_limit(20.0, 0.37) > 0.78
+    assert breaking.grilli_type(20.0, 0.7) == "none"
+    assert breaking.grilli_type(5.0, 0.4) == "plunging"

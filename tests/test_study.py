@@ -207,6 +207,7 @@ def test_smoke_study_report(on_cluster):
     assert res.exit_code == 0, res.output
     md = (out / "report" / "report.md").read_text()
     assert "Parameter study" in md and "(2-D)" in md
+    assert "Cases beyond Table 2" in md and "Grilli S0 = 0.37" in md  # the smoke cases have no paper values
     for png in ("fig3_runup_2d.png", "fig4_loglog_2d.png", "regimes_2d.png"):
         assert (out / "report" / png).stat().st_size > 5000
         assert png in md

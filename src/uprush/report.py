@@ -204,6 +204,13 @@ def parameter(s: _Study, out: Path, vfolder) -> str:
         md += ["", f"Non-breaking cases with H ≥ 4Δ: **{len(diffs)}**, mean |diff| **{np.mean(diffs):.1f} %**, "
                f"max {np.max(diffs):.1f} %, {sum(d <= 20 for d in diffs)} within 20 % of Table 2."]
     md += similarity([r for r in t2 if r["status"] == "done"])
+    extra = [r for r in s.done if r.get("paper_R_over_D") is None]
+    if extra:
+        md += ["", "Cases beyond Table 2 (breaking waves, other beaches):", ""]
+        md.append(_md_table(["case", "H/D", "β (°)", "H/Δ", "R/D", "R/D body", "law (Eq. 18)", "breaking"],
+                            [[r["label"], r["H_over_D"], r["beta_deg"], r["H_over_D"] * r["depth_m"] / r["spacing_m"],
+                              r["R_over_D"], r["R_over_D_body"], runup_law(r["H_over_D"], r["beta_deg"]),
+                              r["breaking"]] for r in sorted(extra, key=lambda r: (r["beta_deg"], r["H_over_D"]))]))
     if s.plan.skipped:
         md += ["", "Skipped (not resolvable at this spacing):", ""]
         md += [f"* `{label}`: {why}" for label, why in s.plan.skipped]

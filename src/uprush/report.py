@@ -275,21 +275,27 @@ def _fig3(s, out):
 
 def _fig4(s, out, md):
     fig, ax = plt.subplots(figsize=(6, 4))
-    nb = [r for r in s.done if _regime_ok(r)]
+    nb = [r for r in s.done if r["breaking"] == "none"]
     br = [r for r in s.done if r["breaking"] == "runup"]
-    ax.loglog([r["H_over_D"] for r in nb], [r["R_over_D"] for r in nb], "o", label="non-breaking in run-up")
+    ax.loglog([r["H_over_D"] for r in nb], [r["R_over_D"] for r in nb], "o", label="non-breaking")
     ax.loglog([r["H_over_D"] for r in br], [r["R_over_D"] for r in br], "^", label="breaking in run-up")
     hd = np.logspace(-2, 0, 50)
     ax.loglog(hd, runup_law(hd, 20.0), "k-", lw=0.8, label="Eq. 18 (β = 20°)")
     ax.loglog(hd, 1.109 * hd**0.583, "k--", lw=0.8, label="Eq. 21 (lab)")
     ax.loglog(hd, 3.149 * hd**0.51, "k:", lw=0.8, label="Eq. 22 (paper SPS)")
-    if len(br) >= 2:
-        b, loga = np.polyfit(np.log([r["H_over_D"] for r in br]), np.log([r["R_over_D"] for r in br]), 1)
+    wb = [r for r in s.done if r["breaking"] == "washback"]
+    ax.loglog([r["H_over_D"] for r in wb], [r["R_over_D"] for r in wb], "s", mfc="none", label="breaking in washback")
+    # Eq. 22's form, fitted to the runs that break during run-up; where fewer than two do, to those that
+    # break in the washback (which Synolakis 1987 finds to follow the run-up law, Eq. 18's exponent 1.25).
+    fit, which = (br, "breaking during run-up") if len(br) >= 2 else (wb, "breaking in the washback")
+    if len(fit) >= 2:
+        b, loga = np.polyfit(np.log([r["H_over_D"] for r in fit]), np.log([r["R_over_D"] for r in fit]), 1)
         ax.loglog(hd, math.exp(loga) * hd**b, "r-", lw=1, label=f"fit: {math.exp(loga):.3f} (H/D)^{b:.3f}")
-        md.append(f"\nFit to the {len(br)} runs breaking during run-up: **R/D = {math.exp(loga):.3f} (H/D)^{b:.3f}** "
-                  "(paper, Eq. 22: 3.149 (H/D)^0.51).")
+        md.append(f"\nFit of Eq. 22's form to the {len(fit)} runs {which}: **R/D = {math.exp(loga):.3f} "
+                  f"(H/D)^{b:.3f}** (paper, Eq. 22, run-up breaking: 3.149 (H/D)^0.51; Eq. 18: exponent 1.25)."
+                  + ("" if fit is br else f" {len(br)} run(s) broke during run-up, too few for a fit of their own."))
     else:
-        md.append(f"\n{len(br)} run(s) broke during run-up: too few for the Eq. 22 fit.")
+        md.append(f"\n{len(br)} run(s) broke during run-up and {len(wb)} in the washback: too few for the Eq. 22 fit.")
     ax.set_xlabel("H/D")
     ax.set_ylabel("R/D")
     ax.legend(fontsize=7)

@@ -7,8 +7,9 @@ Per study kind (see ``study``):
 * ``parameter`` — Table 2 beside the paper with the relative difference; Fig. 3
   (R/D vs H/D per slope with the run-up law, Eq. 18); Fig. 4 (log-log, breaking and
   non-breaking, Eqs. 18, 21, 22 and a fit R/D = a (H/D)^b to the runs that break
-  during run-up); the regime of every case on an H/D vs cot(beta) map with Eqs. 19-20;
-  Fig. 5 (particles of a breaking wave at the paper's t* = (t - t_paddle) sqrt(g/H));
+  during run-up, or in the washback where fewer than two break during run-up); the regime of every
+  case on an H/D vs cot(beta) map with Eqs. 19-20 and Grilli's slope parameter;
+  Fig. 5 (particles of a breaking wave at the paper's t* = t sqrt(g/H), counted from the crest's arrival at the toe);
 * ``viscosity`` — Table 3 beside the paper, and whether u_max came in the backwash;
 * ``bp4`` — run-up vs the laboratory data and free-surface profiles vs the lab at
   each t*, with the RMS error.
@@ -36,6 +37,7 @@ from . import case as case_mod  # noqa: E402
 from . import study as study_mod  # noqa: E402
 from .breaking import grilli_limit, grilli_type, runup_breaking_limit, slope_parameter, washback_limit  # noqa: E402
 from .tank import runup_law  # noqa: E402
+from .wavemaker import Goring  # noqa: E402
 
 DPI = 80
 REST_NOTE = ("R/D is the shoreline particle's height above the nominal depth D (the paper's definition); "
@@ -371,22 +373,30 @@ def _fig5(s, out) -> str | None:
 
     entries = [(float(t), f) for t, f in re.findall(r'timestep="([^"]+)"[^>]*file="([^"]+)"', pvd.read_text())]
     summ = json.loads((d / "summary.json").read_text())
-    H = summ["resolved"]["H"]
-    t0 = summ["resolved"]["paddle_start"]
-    scale = math.sqrt(9.81 / H)
+    H, g = summ["resolved"]["H"], summ["case"]["physics"]["g"]
+    tank = summ["tank"]
+    wave = Goring(H, summ["case"]["tank"]["depth"], g, t_start=summ["resolved"]["paddle_start"])
+    # The paper does not give its tank's length, so its clock cannot be matched; its first frame is "as the
+    # wave is reaching the inclined beach", so t* is counted to put the crest at the toe at that frame.
+    t_toe = wave.t_mid + (tank["x_toe"] - tank["x_piston"] + 0.5 * wave.stroke) / wave.celerity
+    scale = math.sqrt(g / H)
+
+    def t_star(t):
+        return FIG5_T_STAR[0] + (t - t_toe) * scale
+
     fig, axes = plt.subplots(5, 2, figsize=(8, 9), sharex=True, sharey=True)
     for ax, ts in zip(axes.T.ravel(), FIG5_T_STAR):
-        t, f = min(entries, key=lambda e: abs((e[0] - t0) * scale - ts))
+        t, f = min(entries, key=lambda e: abs(t_star(e[0]) - ts))
         mesh = meshio.read(d / f)
         p = mesh.points
         sc = ax.scatter(p[:, 0], p[:, 2], c=mesh.point_data["speed"], s=1, cmap="jet", vmin=0, vmax=3)
-        ax.set_title(f"t* = {(t - t0) * scale:.2f} (paper {ts})", fontsize=8)
+        ax.set_title(f"t* = {t_star(t):.2f} (paper {ts})", fontsize=8)
         ax.set_aspect("equal")
     x_r = summ.get("x_runup_m") or summ["tank"]["x_shore"]
     axes[0, 0].set_xlim(summ["tank"]["x_toe"] - 1.0, x_r + 0.3)
     fig.colorbar(sc, ax=axes, shrink=0.5, label="speed (m/s)")
-    fig.suptitle(f"Fig. 5: {r['label']} ({s.tag}), run-up (left) and washback (right); t* = (t - t_paddle) sqrt(g/H)",
-                 fontsize=9)
+    fig.suptitle(f"Fig. 5: {r['label']} ({s.tag}), run-up (left) and washback (right); t* = t sqrt(g/H), "
+                 f"crest at the toe at t* = {FIG5_T_STAR[0]}", fontsize=9)
     name = f"fig5_breaking_{s.dim}d.png"
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=DPI)
@@ -394,9 +404,12 @@ def _fig5(s, out) -> str | None:
     output.atomic_write_bytes(out / name, buf.getvalue())
     regime = {"none": "does not break", "washback": f"breaks in the washback (t = {r['t_break_s']:.2f} s)",
               "runup": f"breaks during run-up (t = {r['t_break_s']:.2f} s)"}[r["breaking"]]
-    return (f"Fig. 5 from case `{r['label']}`, which in the model {regime}; the paper's wave breaks during run-up. "
-            f"Snapshots every {s.case_of(r).case.output.snapshot_interval:g} s, the nearest to each of the paper's "
-            f"t*:\n\n![fig5]({name})")
+    return (f"Fig. 5 from case `{r['label']}`, which in the model {regime}, maximum run-up at "
+            f"t* = {t_star(r['t_runup_s']):.1f}; the paper's wave breaks during run-up. The paper does not give its "
+            f"tank's length, so t* = t √(g/H) is counted from the crest's arrival at the beach toe, placed at the "
+            f"paper's first frame ({FIG5_T_STAR[0]}, 'as the wave is reaching the inclined beach'). Snapshots every "
+            f"{s.case_of(r).case.output.snapshot_interval:g} s, the nearest to each of the paper's t*:\n\n"
+            f"![fig5]({name})")
 
 
 # -- viscosity ---------------------------------------------------------------

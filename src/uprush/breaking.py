@@ -68,7 +68,7 @@ def grilli_type(beta_deg, height_ratio) -> str:
 
 def grilli_limit(beta_deg, s0):
     """H/D at which S0 equals ``s0`` on a beach of angle beta: (1.521 tan(beta) / s0)^2."""
-    return (1.521 * np.tan(np.radians(beta_deg)) / s0) ** 2
+    return (slope_parameter(beta_deg, 1.0) / s0) ** 2
 
 
 @nb.njit(cache=True)

@@ -378,7 +378,7 @@ def _fig5(s, out) -> str | None:
     wave = Goring(H, summ["case"]["tank"]["depth"], g, t_start=summ["resolved"]["paddle_start"])
     # The paper does not give its tank's length, so its clock cannot be matched; its first frame is "as the
     # wave is reaching the inclined beach", so t* is counted to put the crest at the toe at that frame.
-    t_toe = wave.t_mid + (tank["x_toe"] - tank["x_piston"] + 0.5 * wave.stroke) / wave.celerity
+    t_toe = wave.crest_time(tank["x_toe"], tank["x_piston"])
     scale = math.sqrt(g / H)
 
     def t_star(t):
@@ -402,8 +402,9 @@ def _fig5(s, out) -> str | None:
     fig.savefig(buf, format="png", dpi=DPI)
     plt.close(fig)
     output.atomic_write_bytes(out / name, buf.getvalue())
-    regime = {"none": "does not break", "washback": f"breaks in the washback (t = {r['t_break_s']:.2f} s)",
-              "runup": f"breaks during run-up (t = {r['t_break_s']:.2f} s)"}[r["breaking"]]
+    regime = ("does not break" if r["breaking"] == "none" else
+              f"breaks {'in the washback' if r['breaking'] == 'washback' else 'during run-up'} "
+              f"(t = {r['t_break_s']:.2f} s)")
     return (f"Fig. 5 from case `{r['label']}`, which in the model {regime}, maximum run-up at "
             f"t* = {t_star(r['t_runup_s']):.1f}; the paper's wave breaks during run-up. The paper does not give its "
             f"tank's length, so t* = t √(g/H) is counted from the crest's arrival at the beach toe, placed at the "

@@ -95,6 +95,11 @@ class Goring:
         a = -2.0 * self.k * self.celerity**2 * eps * s * np.tanh(th) / (1.0 + eps * s) ** 3
         return np.where(np.abs(tau) <= 0.5 * self.duration, a, 0.0)
 
+    def crest_time(self, x, x_rest) -> float:
+        """Time the crest passes x, for a paddle at rest at ``x_rest``: it leaves the paddle's mid-stroke
+        position x_rest + S/2 at t_mid and moves at C, t = t_mid + (x - x_rest - S/2) / C."""
+        return self.t_mid + (x - x_rest - 0.5 * self.stroke) / self.celerity
+
     @property
     def travel(self) -> float:
         """Distance the paddle actually covers, S tanh(3.8)."""

@@ -85,6 +85,12 @@ class PhysicsSpec(_Section):
         "hydrostatic part removed, or the plain Molteni-Colagrossi (2009) term (see README for what each does to run-up)",
     )
     delta: float = Field(0.1, ge=0.0, le=1.0, description="density-diffusion coefficient")
+    density_filter: Literal["none", "shepard", "shepard-dynamic"] = Field(
+        "none", description="re-initialise the density every filter_interval steps: none, the Shepard filter "
+        "(GPUSPH's solitary-wave problem ran SPS with it), or the Shepard filter of the density less its "
+        "hydrostatic part (density_filter)",
+    )
+    filter_interval: int = Field(20, ge=1, le=10000, description="steps between density-filter passes")
     rho0: float = Field(1000.0, gt=0.0, description="reference density (kg/m^3)")
     g: float = Field(9.81, gt=0.0, description="gravity (m/s^2)")
     c0: Optional[float] = Field(None, gt=0.0, description="sound speed (m/s); default c0_factor x u_ref")
@@ -376,11 +382,16 @@ def check(case: Case) -> list[str]:
         problems.append(f"physics.c0 = {case.physics.c0:g}: under 3 x the largest expected speed {u_ref:.3g} m/s, "
                         f"the fluid would compress by more than 10 %; allowed: >= {3 * u_ref:.3g} m/s")
     support = 2.0 * case.particles.h_factor * dx
-    if case.physics.density_diffusion and case.physics.diffusion_form == "fourtakas" and 7 * g * support > 0.05 * c0**2:
-        problems.append(f"physics.c0 = {c0:.3g} m/s: the Fourtakas diffusion's hydrostatic density difference across a "
-                        f"kernel support, 7 g 2h / c0^2 = {7 * g * support / c0**2:.3g}, must stay under 0.05 "
+    ph = case.physics
+    hydrostatic_part = [name for name, on in (
+        ("the Fourtakas diffusion", ph.density_diffusion and ph.diffusion_form == "fourtakas"),
+        ("the shepard-dynamic filter", ph.density_filter == "shepard-dynamic")) if on]
+    if hydrostatic_part and 7 * g * support > 0.05 * c0**2:
+        problems.append(f"physics.c0 = {c0:.3g} m/s: {' and '.join(hydrostatic_part)} need the hydrostatic density "
+                        f"difference across a kernel support, 7 g 2h / c0^2 = {7 * g * support / c0**2:.3g}, under 0.05 "
                         f"(density_diffusion.tait_root_minus_one); allowed: c0 >= {math.sqrt(140 * g * support):.3g} m/s "
-                        "(physics.c0 or physics.c0_factor), or physics.diffusion_form = \"molteni-colagrossi\"")
+                        "(physics.c0 or physics.c0_factor), or physics.diffusion_form = \"molteni-colagrossi\", "
+                        "physics.density_filter = \"shepard\"")
     l1 = case.tank.l1 if case.tank.l1 is not None else auto_l1(H, D, g)
     x_end = piston_x(dx, case.particles.h_factor * dx) + l1 + height / math.tan(math.radians(beta))
     for i, xg in enumerate(case.output.gauges):

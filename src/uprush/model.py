@@ -32,6 +32,7 @@ import numpy as np
 from . import eos, wall_pressure
 from . import params as P
 from .case import Case, resolve
+from .density_filter import shepard_density
 from .forces import build_rates
 from .kernels import wendland_alpha
 from .neighbours import CellGrid, bin_particles, max_norm, neighbour_list
@@ -81,6 +82,8 @@ class Model:
             ph.viscosity, ph.diffusion_form if ph.density_diffusion else None, ph.walls, ph.wall_friction > 0
         )
         self.sps = ph.viscosity == "sps"
+        self.filter_every = 0 if ph.density_filter == "none" else ph.filter_interval
+        self.filter_hydrostatic = 1.0 if ph.density_filter == "shepard-dynamic" else 0.0
 
         lo, hi = self.tank.bounds
         hi = hi.copy()
@@ -285,3 +288,9 @@ class Model:
             self.vel *= np.exp(-dt / tau)
         self.t = t + dt
         self.steps += 1
+        if self.filter_every and self.steps % self.filter_every == 0:
+            # the lists still hold every pair within 2h: this step's rebuild test kept each particle
+            # within skin/2 of its position at the build
+            filtered = np.empty_like(self.rho)
+            shepard_density(self.pos, self.rho, *self.nlist, self.prm, self.filter_hydrostatic, filtered)
+            self.rho = filtered

@@ -110,7 +110,7 @@ class _Study:
                 f"{n['pending']} not run; {len(self.plan.skipped)} skipped as unresolved. {self.physics()}")
 
     def physics(self) -> str:
-        """The wall model, density diffusion and settling wait of the study's cases (they change every number);
+        """The wall model, density diffusion (and filter) and settling wait of the study's cases (they change every number);
         the settling damping time is given as its range over the study's tanks."""
         kinds: dict[str, list[float]] = {}
         for p in self.plan.cases:
@@ -119,6 +119,8 @@ class _Study:
             damped = "damped throughout" if w.settle_damping_time is None else f"damped for {w.settle_damping_time:g} s"
             kind = (f"walls: {ph.walls}, density diffusion: "
                     + (f"{ph.diffusion_form} (δ = {ph.delta:g})" if ph.density_diffusion else "off")
+                    + (f", density filter: {ph.density_filter} every {ph.filter_interval} steps"
+                       if ph.density_filter != "none" else "")
                     + f", settling: {w.settle_time:g} s, {damped}"
                     + (" (τ critical for the tank's seiche" if w.settle_damping is None else " (τ"))
             kinds.setdefault(kind, []).append(tau)

@@ -34,9 +34,10 @@ def wave_run(request):
     x0 = model.tank.x_piston
     c = case.apply_overrides(c, [f"output.gauges=[{', '.join(str(x0 + g) for g in gauges)}]"])
     model = Model(c)
-    crest_at_8D = model.wave.t_mid + (8 * D + 0.5 * model.wave.stroke) / model.wave.celerity
+    # the crest passes 8D at crest_time; eta stays above H/2 for 2 acosh(sqrt 2) / (k C) = 0.59 s about it
+    crest_at_8D = model.wave.crest_time(x0 + 8 * D, x0)
     sim = Simulation(model)
-    sim.run(end_time=crest_at_8D + 0.4)
+    sim.run(end_time=crest_at_8D + 0.55)
     rows = np.array(sim.rows, dtype=float)
     return model, rows
 

@@ -273,6 +273,15 @@ def test_set_wins_over_the_studys_per_dimension_settings():
     assert {p.case.particles.spacing for p in study.plan(spec, 2, where).cases} == {0.03}
 
 
+def test_set_of_a_varied_key_is_refused():
+    """--set of a key the study varies (the convergence grid's spacing, the parameter cases' H/D) would run
+    every case with one value under labels naming others: refused, naming the key."""
+    for name, key in [("convergence", "particles.spacing=0.02"), ("parameter", "wave.height_ratio=0.2")]:
+        spec, _ = study.load(name)
+        with pytest.raises(study.StudyError, match=key.split("=")[0]):
+            study.with_settings(spec, [key])
+
+
 def test_study_file_of_an_older_version_keeps_the_defaults_of_then(tmp_path):
     """A study.toml written before 0.5.1 (no version in it) is read with the settling damping it meant
     (0.1 s, the default then), so its report finds its results; one written now records the version and

@@ -131,7 +131,7 @@ def load(name_or_path: str | Path) -> tuple[StudySpec, Path | None]:
 def with_settings(spec: StudySpec, settings: list[str]) -> StudySpec:
     """The study with ``section.key=value`` overrides (TOML values, bare strings allowed) that win over the
     study's own: added to its [set] and to every per-dimension table (the study's and each case's), which
-    ``plan`` applies last."""
+    ``plan`` applies last.  A key the study varies (its grid, a case's [set]) is refused."""
     extra = {}
     for item in settings:
         if "=" not in item:
@@ -140,6 +140,12 @@ def with_settings(spec: StudySpec, settings: list[str]) -> StudySpec:
         extra[key.strip()] = case_mod.parse_value(text.strip())
     if not extra:
         return spec
+    varied = set(spec.grid) | {key for entry in spec.case for key in entry.set}
+    clash = [key for key in extra if key in varied]
+    if clash:
+        raise StudyError([f"--set {key}: the study varies this key from case to case (its cases' labels name the "
+                          f"values), so one value for all would run every case alike; pick cases with --only, or "
+                          f"write a study file" for key in clash])
     cases = [entry.model_copy(update={"dim2": {**entry.dim2, **extra}, "dim3": {**entry.dim3, **extra}})
              for entry in spec.case]
     return spec.model_copy(update={"set": {**spec.set, **extra}, "dim2": {**spec.dim2, **extra},

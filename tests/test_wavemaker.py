@@ -53,3 +53,13 @@ def test_acceleration_is_derivative_of_velocity(H_over_D):
     peak = np.abs(fd).max()
     np.testing.assert_allclose(w.acceleration(t), fd, rtol=1e-5, atol=1e-6 * peak)
     assert w.acceleration(0.2) == 0.0 and w.acceleration(w.t_start + w.duration + 0.1) == 0.0
+
+
+def test_motion_is_displacement_and_velocity():
+    """The model's one-solve ``motion(t)`` gives ``displacement`` and ``velocity`` (to 1e-13), before, during and
+    after the stroke."""
+    w = Goring(0.04, 0.4, 9.81, t_start=3.0)
+    for t in np.linspace(0.0, w.t_start + w.duration + 1.0, 401):
+        x, u = w.motion(float(t))
+        assert x == pytest.approx(float(w.displacement(t)), abs=1e-13)
+        assert u == pytest.approx(float(w.velocity(t)), abs=1e-13)

@@ -163,7 +163,8 @@ class Model:
     def paddle(self, t):
         """Paddle x position and velocity at time t (the last answer is kept: a step asks three times)."""
         if t != self._paddle_at[0]:
-            self._paddle_at = (t, self.tank.x_piston + float(self.wave.displacement(t)), float(self.wave.velocity(t)))
+            x, u = self.wave.motion(t)
+            self._paddle_at = (t, self.tank.x_piston + x, u)
         return self._paddle_at[1:]
 
     def _move_piston(self, t):

@@ -15,6 +15,7 @@ rest outside [t_start, t_start + T].  Its velocity is dX/dtau = C (H/D) sech^2 /
 """
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -70,19 +71,35 @@ class Goring:
         """X(tau) of Eq. 17 (zero at tau = 0)."""
         return 0.5 * self.stroke * np.tanh(self.theta(tau))
 
+    @cached_property
+    def _x_start(self) -> float:
+        """X at the start of the motion, tau = -T/2."""
+        return float(self.centred(-0.5 * self.duration))
+
     def displacement(self, t):
         """Paddle displacement from its rest position at time t (0 before the start)."""
         tau = np.clip(np.asarray(t, dtype=float) - self.t_mid, -0.5 * self.duration, 0.5 * self.duration)
-        return self.centred(tau) - self.centred(-0.5 * self.duration)
+        return self.centred(tau) - self._x_start
+
+    def _speed(self, theta):
+        """dX/dtau = C (H/D) sech^2(theta) / (1 + (H/D) sech^2(theta))."""
+        s = 1.0 / np.cosh(theta) ** 2
+        eps = self.H / self.D
+        return self.celerity * eps * s / (1.0 + eps * s)
 
     def velocity(self, t):
         """Paddle velocity at time t (0 outside the motion)."""
-        t = np.asarray(t, dtype=float)
+        tau = np.asarray(t, dtype=float) - self.t_mid
+        return np.where(np.abs(tau) <= 0.5 * self.duration, self._speed(self.theta(tau)), 0.0)
+
+    def motion(self, t: float) -> tuple[float, float]:
+        """(displacement, velocity) at one time t, from one solve of Eq. 17 (none while the paddle rests):
+        the model asks this at every half step."""
         tau = t - self.t_mid
-        s = 1.0 / np.cosh(self.theta(tau)) ** 2
-        eps = self.H / self.D
-        u = self.celerity * eps * s / (1.0 + eps * s)
-        return np.where(np.abs(tau) <= 0.5 * self.duration, u, 0.0)
+        if abs(tau) > 0.5 * self.duration:
+            return (0.0 if tau < 0 else self.travel), 0.0
+        th = float(self.theta(tau))
+        return 0.5 * self.stroke * float(np.tanh(th)) - self._x_start, float(self._speed(th))
 
     def acceleration(self, t):
         """Paddle acceleration at time t (0 outside the motion): with s = sech^2(theta), eps = H/D and
@@ -100,7 +117,7 @@ class Goring:
         position x_rest + S/2 at t_mid and moves at C, t = t_mid + (x - x_rest - S/2) / C."""
         return self.t_mid + (x - x_rest - 0.5 * self.stroke) / self.celerity
 
-    @property
+    @cached_property
     def travel(self) -> float:
         """Distance the paddle actually covers, S tanh(3.8)."""
         return float(self.displacement(self.t_start + self.duration))

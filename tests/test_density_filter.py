@@ -70,3 +70,29 @@ def test_dynamic_filter_keeps_water_at_hydrostatic_rest(dim):
     shepard_density(pos, rho, ncount, nidx, prm, 0.0, out)
     bottom = z == z.min()
     assert np.all(rho[bottom] - out[bottom] > 0.02 * (rho[bottom] - 1000.0))
+
+
+def test_a_restored_run_filters_at_the_same_steps(tiny_case):
+    """The filter runs every filter_interval steps counted by the model's step counter, which a checkpoint
+    keeps: a model restored at step 30 (between passes at 20 and 40) continues bit for bit."""
+    from uprush import case
+    from uprush.model import Model
+
+    c = case.apply_overrides(case.from_dict(tiny_case), [
+        "physics.density_diffusion=false", "physics.density_filter=shepard-dynamic"])
+    dt = 2e-4
+    a = Model(c)
+    for _ in range(30):
+        a.step(dt)
+    b = Model(c)
+    b.set_state({k: (v.copy() if isinstance(v, np.ndarray) else v) for k, v in a.state().items()})
+    for _ in range(30):
+        a.step(dt)
+        b.step(dt)
+    assert a.steps == b.steps == 60
+    for name in ("pos", "vel", "rho"):
+        assert np.array_equal(getattr(a, name), getattr(b, name)), name
+    plain = Model(case.apply_overrides(c, ["physics.density_filter=none"]))
+    for _ in range(60):
+        plain.step(dt)
+    assert not np.array_equal(plain.rho, a.rho)  # the filter did act

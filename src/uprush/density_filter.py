@@ -5,9 +5,10 @@
 
 which reproduces a uniform density exactly, also where the kernel is truncated (at a wall or the
 free surface), and removes the particle-scale density noise that the continuity equation
-accumulates (Colagrossi & Landrieu 2003, J. Comput. Phys. 191, 448, Sec. 3.1).  It is the
-stabiliser of the SPH codes of the paper's time: GPUSPH's own solitary-wave problem (the code of
-Shadloo et al.) runs SPS with a Shepard filter every 20 steps (``shepardfreq = 20``).
+accumulates (Colagrossi & Landrieu 2003, J. Comput. Phys. 191, 448, who discuss it beside their
+first-order MLS filter).  GPUSPH, the code Shadloo et al. ran, has it, and GPUSPH's own
+solitary-wave example of that time runs SPS with a Shepard filter every 20 steps
+(``shepardfreq = 20``); the paper does not say which stabiliser it used.
 
 Where the kernel is truncated the plain filter also averages the hydrostatic density gradient:
 at the bed it replaces a particle's density by that of the lighter water above it, at the

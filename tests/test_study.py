@@ -9,6 +9,7 @@ import time
 from pathlib import Path
 
 import psutil
+import numpy as np
 import pytest
 import tomli_w
 from typer.testing import CliRunner
@@ -318,3 +319,22 @@ def test_froude_similarity_pairs_cases_that_differ_only_in_depth():
     assert "| 1.572 |" in line and "| 28.23 |" in line  # 0.0078 / 0.4961, 0.1527 / 0.5409
     assert "| 0.1 " not in md
     assert report.similarity(rows[2:]) == []
+
+
+def test_against_law_divides_by_eq18_per_beach():
+    """Each beach's (and depth's) mean R/D / law (Eq. 18: 2.831 sqrt(cot beta) (H/D)^1.25) for model and paper; a case that
+    breaks during run-up, where the law does not hold, is left out."""
+    from uprush import report
+    from uprush.tank import runup_law
+
+    law = runup_law(0.2, 30.0)
+    assert law == pytest.approx(2.831 * (1 / np.tan(np.radians(30.0))) ** 0.5 * 0.2**1.25, rel=1e-12)
+    rows = [dict(H_over_D=0.2, beta_deg=30.0, depth_m=0.4, R_over_D=0.9 * law, paper_R_over_D=1.3 * law,
+                 breaking="none"),
+            dict(H_over_D=0.1, beta_deg=30.0, depth_m=0.4, R_over_D=1.1 * runup_law(0.1, 30.0),
+                 paper_R_over_D=1.1 * runup_law(0.1, 30.0), breaking="washback"),
+            dict(H_over_D=0.6, beta_deg=30.0, depth_m=0.4, R_over_D=9.0, paper_R_over_D=9.0, breaking="runup")]
+    md = "\n".join(report.against_law(rows))
+    line = next(ln for ln in md.splitlines() if ln.startswith("| 30 "))
+    assert "| 0.4 | 0.1 0.2 | 1 | 0.9 | 1.1 | 1.2 | 1.1 | 1.3 |" in line
+    assert report.against_law(rows[2:]) == []

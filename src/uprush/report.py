@@ -207,6 +207,7 @@ def parameter(s: _Study, out: Path, vfolder) -> str:
     if diffs:
         md += ["", f"Non-breaking cases with H ≥ 4Δ: **{len(diffs)}**, mean |diff| **{np.mean(diffs):.1f} %**, "
                f"max {np.max(diffs):.1f} %, {sum(d <= 20 for d in diffs)} within 20 % of Table 2."]
+    md += against_law([r for r in t2 if r["status"] == "done"])
     md += similarity([r for r in t2 if r["status"] == "done"])
     extra = [r for r in s.done if r.get("paper_R_over_D") is None]
     if extra:
@@ -226,6 +227,30 @@ def parameter(s: _Study, out: Path, vfolder) -> str:
     if fig5:
         md += ["", fig5]
     return "\n".join(md)
+
+
+def against_law(rows) -> list[str]:
+    """The model and the paper against theory: for each beach and depth, the mean ratio of R/D to the run-up law
+    (Eq. 18, Synolakis 1987, for non-breaking waves) over the Table 2 cases that do not break during run-up;
+    Markdown lines (none without such cases)."""
+    groups: dict[tuple, list] = {}
+    for r in rows:
+        if r["breaking"] != "runup":
+            groups.setdefault((r["beta_deg"], r["depth_m"]), []).append(r)
+    table = []
+    for (beta, depth), rs in sorted(groups.items()):
+        rs = sorted(rs, key=lambda r: r["H_over_D"])
+        law = np.array([runup_law(r["H_over_D"], beta) for r in rs])
+        model = np.array([r["R_over_D"] for r in rs]) / law
+        paper = np.array([r["paper_R_over_D"] for r in rs]) / law
+        table.append([beta, depth, " ".join(f"{r['H_over_D']:g}" for r in rs), model.mean(), model.min(),
+                      model.max(), paper.mean(), paper.min(), paper.max()])
+    if not table:
+        return []
+    return ["", "Against the run-up law (Eq. 18), which holds for waves that do not break during run-up: R/D divided "
+            "by the law's value, per beach and depth.", "",
+            _md_table(["β (°)", "D (m)", "H/D", "model / law, mean", "min", "max", "paper / law, mean", "min", "max"],
+                      table)]
 
 
 def similarity(rows) -> list[str]:

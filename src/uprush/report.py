@@ -419,8 +419,8 @@ def _fig5(s, out) -> str | None:
         sc = ax.scatter(p[:, 0], p[:, 2], c=mesh.point_data["speed"], s=1, cmap="jet", vmin=0, vmax=3)
         ax.set_title(f"t* = {t_star(t):.2f} (paper {ts})", fontsize=8)
         ax.set_aspect("equal")
-    x_r = summ.get("x_runup_m") or summ["tank"]["x_shore"]
-    axes[0, 0].set_xlim(summ["tank"]["x_toe"] - 1.0, x_r + 0.3)
+    x_r = summ.get("x_runup_m") or tank["x_shore"]
+    axes[0, 0].set_xlim(tank["x_toe"] - 1.0, x_r + 0.3)
     fig.colorbar(sc, ax=axes, shrink=0.5, label="speed (m/s)")
     fig.suptitle(f"Fig. 5: {r['label']} ({s.tag}), run-up (left) and washback (right); t* = t sqrt(g/H), "
                  f"crest at the toe at t* = {FIG5_T_STAR[0]}", fontsize=9)

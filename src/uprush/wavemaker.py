@@ -67,9 +67,13 @@ class Goring:
                 break
         return th
 
+    def _x(self, theta):
+        """X = (S/2) tanh(theta), Eq. 17's displacement for a solved theta."""
+        return 0.5 * self.stroke * np.tanh(theta)
+
     def centred(self, tau):
         """X(tau) of Eq. 17 (zero at tau = 0)."""
-        return 0.5 * self.stroke * np.tanh(self.theta(tau))
+        return self._x(self.theta(tau))
 
     @cached_property
     def _x_start(self) -> float:
@@ -99,7 +103,7 @@ class Goring:
         if abs(tau) > 0.5 * self.duration:
             return (0.0 if tau < 0 else self.travel), 0.0
         th = float(self.theta(tau))
-        return 0.5 * self.stroke * float(np.tanh(th)) - self._x_start, float(self._speed(th))
+        return float(self._x(th)) - self._x_start, float(self._speed(th))
 
     def acceleration(self, t):
         """Paddle acceleration at time t (0 outside the motion): with s = sech^2(theta), eps = H/D and

@@ -51,6 +51,18 @@ def test_runup_physical(demo):
     assert 0.0 < s["R_over_D"] < 2 * s["runup_law_R_over_D"]
 
 
+def test_wave_speed_maximum(demo):
+    """u_max is the wave's, counted from the paddle start like the run-up, and lies between the crest's orbital
+    speed c H / (D + H), c = sqrt(g (D + H)) (0.19 m/s), and the speed of a free fall from the run-up height,
+    sqrt(2 g R) (1.45 m/s; measured 0.90 m/s, in the backwash).  Before 0.5.5 it held the lattice's start-up
+    while settling (1.23 m/s at t = 0.02 s)."""
+    _, s = demo
+    c = s["case"]
+    D, H, g = c["tank"]["depth"], c["wave"]["height_ratio"] * c["tank"]["depth"], c["physics"]["g"]
+    assert s["t_u_max_s"] >= s["runup_counted_from_s"] and s["t_omega_max_s"] >= s["runup_counted_from_s"]
+    assert (g * (D + H)) ** 0.5 * H / (D + H) < s["u_max"] < (2 * g * s["runup_m"]) ** 0.5
+
+
 def test_outputs_written(demo):
     out, s = demo
     for key in ["R_over_D", "runup_m", "t_runup_s", "u_max", "omega_max", "breaking", "t_break_s", "n_fluid",

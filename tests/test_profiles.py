@@ -43,6 +43,19 @@ def test_time_origin_puts_the_crest_L_seaward_of_the_toe(bp4):
 def test_rms_error():
     x = np.linspace(-5, 20, 200)
     eta = 0.1 * np.exp(-x**2)
-    assert profiles.rms_error(x, eta, x[::7], eta[::7]) == pytest.approx(0.0, abs=1e-12)
-    assert profiles.rms_error(x, eta + 0.01, x[::7], eta[::7]) == pytest.approx(0.01, rel=1e-9)
-    assert math.isnan(profiles.rms_error(x, eta, x + 100, eta))
+    assert profiles.rms_error(x, eta, x[::7], eta[::7], 19.85) == (pytest.approx(0.0, abs=1e-12), 29)
+    assert profiles.rms_error(x, eta + 0.01, x[::7], eta[::7], 19.85)[0] == pytest.approx(0.01, rel=1e-9)
+    assert math.isnan(profiles.rms_error(x, eta, x + 100, eta, 19.85)[0])
+
+
+def test_rms_error_counts_a_lab_tongue_the_model_does_not_reach():
+    """Where the model has no water on the beach its surface is the dry bed, eta/d = -(x/d)/cot(beta): a lab
+    tongue 0.05 d above the bed over x/d in [-3, -1] that the model lacks gives an RMS of 0.05 over those points."""
+    cot = 19.85
+    x = np.linspace(-5, 20, 251)
+    bed = np.where(x < cot, -x / cot, -1.0)
+    lab = bed + 0.05
+    model = np.where(x >= -1.0, lab, np.nan)  # the model's water ends at x/d = -1
+    tongue = (x >= -3.0) & (x < -1.0)
+    err, used = profiles.rms_error(x, model, x[tongue], lab[tongue], cot)
+    assert used == tongue.sum() and err == pytest.approx(0.05, rel=1e-9)

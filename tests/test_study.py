@@ -118,6 +118,37 @@ def test_results_of_an_older_version_are_found_by_their_case(four, on_cluster, t
     assert len(list((old / "cases").iterdir())) == 4
 
 
+def test_wave_extremes_of_an_older_summary_are_taken_after_the_paddle_start(four, on_cluster, tmp_path):
+    """Summaries written before 0.5.5 took u_max and omega_max over the settling too; the table takes them
+    from the samples after the paddle start instead, as a summary of now does."""
+    import shutil
+
+    import pandas as pd
+
+    out, _ = on_cluster
+    old = tmp_path / "s"
+    shutil.copytree(out, old)
+    for d in (old / "cases").iterdir():
+        f = d / "summary.json"
+        s = json.loads(f.read_text())
+        for k in ("u_max_settling", "omega_max_settling"):
+            del s[k]
+        s["u_max"] = s["omega_max"] = 99.0  # what a start-up splash would have left
+        f.write_text(json.dumps(s))
+    (old / "table.parquet").unlink()
+    res = CliRunner().invoke(app, ["study", str(four), "--out", str(old), "--no-progress"])
+    assert res.exit_code == 0, res.output
+    cols = ["label", "u_max", "t_u_max_s", "omega_max", "t_omega_max_s"]
+    new = pd.read_parquet(old / "table.parquet")[cols].sort_values("label").reset_index(drop=True)
+    now = pd.read_parquet(out / "table.parquet")[cols].sort_values("label").reset_index(drop=True)
+    pd.testing.assert_frame_equal(new, now, rtol=1e-12)
+    for d in (out / "cases").iterdir():
+        ts = pd.read_csv(d / "timeseries.csv")
+        s = json.loads((d / "summary.json").read_text())
+        after = ts["t"] >= s["resolved"]["paddle_start"]
+        assert s["u_max"] == pytest.approx(ts["u_max"][after].max(), rel=1e-12)
+
+
 def test_cost_estimate_orders_cases_as_they_ran(four, on_cluster):
     """The estimate a study uses to start its costliest cases first is within a factor 1.5 of the
     fluid particle-steps the cases took."""

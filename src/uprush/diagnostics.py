@@ -5,7 +5,10 @@
 * mass m N and volume sum m / rho (continuity conserves mass exactly; the volume
   shows the compression);
 * u_max = max |v| and omega_max = max |curl v| over particles attached to the
-  body (at least N neighbours, as for the run-up gauge);
+  body (at least N neighbours, as for the run-up gauge); the summary keeps their
+  maxima from the paddle start on, as for the run-up (the lattice's start-up while
+  settling moves particles faster than an H/D = 0.1 wave does: 1.23 against
+  0.90 m/s in the demo), and the settling maxima apart;
 * free-surface elevation at gauge x_g: top of the highest attached particle
   within dx of x_g, plus dx/2, minus D.
 """

@@ -12,7 +12,8 @@ at C = sqrt(g(d + H)), so in the model
 crest *would* have been there, the same extrapolation the lab's origin makes.)
 
 The profile is the top of the attached fluid (>= N neighbours, as for the run-up
-gauge) in bins of width dx, plus dx/2, minus d; nan where a bin holds no fluid.
+gauge) in bins of width dx, plus dx/2, minus d; nan where a bin holds no fluid (the
+comparison with the lab takes such a bin on the beach as dry bed).
 """
 
 from __future__ import annotations
@@ -48,15 +49,19 @@ def to_lab(x, eta, tank):
     return (tank.x_shore - np.asarray(x)) / tank.D, np.asarray(eta) / tank.D
 
 
-def rms_error(model_xd, model_eta_d, lab_xd, lab_eta_d):
-    """RMS of (model - lab) eta/d at the lab points, the model interpolated in x/d; nan if they do not overlap."""
+def rms_error(model_xd, model_eta_d, lab_xd, lab_eta_d, cot_beta):
+    """(RMS of (model - lab) eta/d at the lab points, number of lab points used); the model is interpolated
+    in x/d, and where it has no water on the beach (x/d < cot beta: past its run-up tongue, between beads)
+    its surface is the dry bed, eta/d = -(x/d) / cot beta, so a lab tongue the model does not reach counts
+    as error.  Lab points outside the model's profile are not used; nan if none overlaps."""
     order = np.argsort(model_xd)
-    mx, me = np.asarray(model_xd)[order], np.asarray(model_eta_d)[order]
+    mx, me = np.asarray(model_xd, dtype=float)[order], np.asarray(model_eta_d, dtype=float)[order]
+    me = np.where(np.isfinite(me) | (mx >= cot_beta), me, -mx / cot_beta)
     ok = np.isfinite(me)
     mx, me = mx[ok], me[ok]
     lab_xd, lab_eta_d = np.asarray(lab_xd), np.asarray(lab_eta_d)
     inside = (lab_xd >= mx.min()) & (lab_xd <= mx.max()) if mx.size else np.zeros(lab_xd.shape, bool)
     if not inside.any():
-        return float("nan")
+        return float("nan"), 0
     diff = np.interp(lab_xd[inside], mx, me) - lab_eta_d[inside]
-    return float(np.sqrt(np.mean(diff**2)))
+    return float(np.sqrt(np.mean(diff**2))), int(inside.sum())

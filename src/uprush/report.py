@@ -512,8 +512,9 @@ def _profiles(s, r, prof: Path, labp, out) -> str:
     for ax, ts in zip(axes, stars):
         mm = m[m["t_star"] == ts]
         ll = labp["t_star"] == ts
-        err = rms_error(mm["x_over_d"], mm["eta_over_d"], labp["x_over_d"][ll], labp["eta_over_d"][ll])
-        rows.append([ts, int(ll.sum()), err])
+        err, used = rms_error(mm["x_over_d"], mm["eta_over_d"], labp["x_over_d"][ll], labp["eta_over_d"][ll],
+                              1.0 / math.tan(math.radians(r["beta_deg"])))
+        rows.append([ts, int(ll.sum()), used, err])
         ax.plot(mm["x_over_d"], mm["eta_over_d"], "r-", lw=1, label=f"uprush {s.tag}")
         ax.plot(labp["x_over_d"][ll], labp["eta_over_d"][ll], "k.", ms=3, label="lab")
         xb = np.linspace(-10, 25, 50)
@@ -526,8 +527,8 @@ def _profiles(s, r, prof: Path, labp, out) -> str:
     axes[-1].set_xlabel("x/d (from the initial shoreline, offshore positive)")
     fig.suptitle(f"BP4 free surface, H/d = {r['H_over_D']:g} ({s.tag})", fontsize=10)
     name = _save(fig, out / f"bp4_profiles_Hd{r['H_over_D']:g}_{s.dim}d.png")
-    return "\n".join([f"Free-surface profiles, H/d = {r['H_over_D']:g} (RMS of η/d at the lab points):", "",
-                      _md_table(["t*", "lab points", "RMS error (η/d)"], rows), "", f"![profiles]({name})"])
+    return "\n".join([f"Free-surface profiles, H/d = {r['H_over_D']:g} (RMS of η/d at the lab points the model's profile spans; where it has no water on the beach, its surface is the dry bed):", "",
+                      _md_table(["t*", "lab points", "used", "RMS error (η/d)"], rows), "", f"![profiles]({name})"])
 
 
 SECTIONS = {"convergence": convergence, "parameter": parameter, "viscosity": viscosity, "bp4": bp4}

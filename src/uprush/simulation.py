@@ -112,10 +112,11 @@ class Simulation:
         if self._ep0 is None:
             self._ep0 = ep
         u, w = diagnostics.extremes(m, nmin)
-        if u > self.u_max[0]:
-            self.u_max = (u, m.t)
-        if w > self.omega_max[0]:
-            self.omega_max = (w, m.t)
+        if m.t >= m.wave.t_start:  # the wave's extremes, as the run-up: not the lattice's start-up while settling
+            if u > self.u_max[0]:
+                self.u_max = (u, m.t)
+            if w > self.omega_max[0]:
+                self.omega_max = (w, m.t)
         xs, zs = self.runup.last
         xp, up = m.paddle(m.t)
         eta = diagnostics.surface_elevation(m, self.case.output.gauges, nmin)
@@ -225,7 +226,7 @@ class Simulation:
         return {
             "R": self.runup.R, "t_R": self.runup.t_R, "x_R": self.runup.x_R, "last": list(self.runup.last),
             "body": [self.runup_body.R, self.runup_body.t_R, self.runup_body.x_R, *self.runup_body.last],
-            "u_max": list(self.u_max), "omega_max": list(self.omega_max), "dt0": self.dt0, "dt": self.dt,
+            "dt0": self.dt0, "dt": self.dt,
             "ep0": self._ep0, "t_break": self.breaking.t_break, "where": self.breaking.where,
             "next_sample": self.next_sample, "next_snap": self.next_snap, "wall_s": self.wall_s,
             "snapshots": self.snapshots.entries if self.snapshots else [],
@@ -240,7 +241,6 @@ class Simulation:
         b = self.runup_body
         b.R, b.t_R, b.x_R, *last = (float(v) for v in d["body"])
         b.last = tuple(last)
-        self.u_max, self.omega_max = tuple(d["u_max"]), tuple(d["omega_max"])
         self.dt0, self.dt, self._ep0 = d["dt0"], d["dt"], d["ep0"]
         self.breaking.t_break = d["t_break"]
         self.breaking.where = tuple(d["where"]) if d["where"] is not None else None
@@ -248,6 +248,8 @@ class Simulation:
         if self.snapshots:
             self.snapshots.entries = [tuple(e) for e in d["snapshots"]]
         self.rows = [list(r) for r in np.asarray(d["rows"]).tolist()]
+        # from the samples (a checkpoint of uprush < 0.5.5 holds maxima over the settling too)
+        self.u_max, self.omega_max = self._wave_max("u_max"), self._wave_max("omega_max")
         self.next_profile = d["next_profile"]
         self.profile_rows = [list(r) for r in np.asarray(d["profile_rows"]).tolist()]
         if self.checkpoint_every:
@@ -389,6 +391,19 @@ class Simulation:
         before = [r[k] for r in self.rows if r[0] <= t + 1e-12]
         return float(before[-1]) if before else float("nan")
 
+    def _wave_max(self, column: str) -> tuple[float, float]:
+        """(largest sampled ``column`` from the paddle start on, its time); (0, nan) if none."""
+        k = self.header.index(column)
+        after = [(r[k], r[0]) for r in self.rows if r[0] >= self.model.wave.t_start]
+        return max(after) if after else (0.0, float("nan"))
+
+    def _settling_max(self, column: str) -> float:
+        """Largest sampled ``column`` before the paddle start (nan if none): the start-up transient of the
+        lattice, which the summary's u_max and omega_max leave out."""
+        k = self.header.index(column)
+        before = [r[k] for r in self.rows if r[0] < self.model.wave.t_start]
+        return float(max(before)) if before else float("nan")
+
     def summary(self, status: str = "completed", reason: dict | None = None) -> dict:
         m = self.model
         D = self.case.tank.depth
@@ -415,6 +430,8 @@ class Simulation:
             "t_u_max_s": self.u_max[1],
             "omega_max": self.omega_max[0],
             "t_omega_max_s": self.omega_max[1],
+            "u_max_settling": self._settling_max("u_max"),
+            "omega_max_settling": self._settling_max("omega_max"),
             "last_good_t_s": self._good[0] if self._good else None,
             "droplets_out_of_band_max": int(max((r[13] for r in self.rows), default=0)),
             "breaking": self.breaking.regime(self.runup.t_R),

@@ -335,6 +335,8 @@ def row(p: PlannedCase, d: Path) -> dict:
         s = json.loads((d / "summary.json").read_text())
         if "runup_counted_from_s" not in s and (d / "timeseries.csv").exists():
             s.update(_from_samples(d / "timeseries.csv", s["resolved"]["paddle_start"], c.tank.depth))
+        if "u_max_settling" not in s and (d / "timeseries.csv").exists():
+            s.update(_extremes_from_samples(d / "timeseries.csv", s["resolved"]["paddle_start"]))
     for k in TABLE_COLUMNS:
         if k not in r:
             r[k] = s.get(k)
@@ -357,6 +359,22 @@ def _from_samples(path: Path, t_start: float, D: float) -> dict:
     return {"R_over_D": float(z[k] - D) / D if k is not None else None,
             "t_runup_s": float(t[k]) if k is not None else None,
             "R_over_D_rest": R_rest / D, "shoreline_rest_offset_m": z_rest - D, "R_from_samples": True}
+
+
+def _extremes_from_samples(path: Path, t_start: float) -> dict:
+    """u_max and omega_max from the samples after the paddle start, for runs made before 0.5.5, whose
+    summaries took them over the settling too (the lattice's start-up outran an H/D = 0.1 wave)."""
+    ts = np.genfromtxt(path, delimiter=",", names=True)
+    t = ts["t"]
+    after, before = t >= t_start, t < t_start
+    out = {}
+    for name in ("u_max", "omega_max"):
+        v = ts[name]
+        k = np.flatnonzero(after)[np.argmax(v[after])] if after.any() else None
+        out[name] = float(v[k]) if k is not None else None
+        out[f"t_{name}_s"] = float(t[k]) if k is not None else None
+        out[f"{name}_settling"] = float(v[before].max()) if before.any() else None
+    return out
 
 
 def _reason(summary: dict) -> str:

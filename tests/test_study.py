@@ -240,6 +240,10 @@ def test_smoke_study_report(on_cluster):
     md = (out / "report" / "report.md").read_text()
     assert "Parameter study" in md and "(2-D)" in md
     assert "Cases beyond Table 2" in md and "Grilli S0 = 0.37" in md  # the smoke cases have no paper values
+    from uprush import __version__
+    from uprush.simulation import CODE_COMMIT
+
+    assert f"Run by uprush {__version__} ({CODE_COMMIT}): 4 cases." in md  # which code made the numbers
     for png in ("fig3_runup_2d.png", "fig4_loglog_2d.png", "regimes_2d.png"):
         assert (out / "report" / png).stat().st_size > 5000
         assert png in md

@@ -6,7 +6,7 @@ width 2 dx (per 2 dx-wide strip across the tank in 3-D) and cells of height dx; 
 has overturned if, going down from its top, it holds at least ``min_jet`` occupied
 cells (the jet), then an empty gap of at least ``min_gap`` cells, then fluid again
 above the bed.  Only particles with at least 4 fluid neighbours (part of the body,
-not spray) count, and the strip within ``exclude`` of the paddle is ignored.
+not spray) count, and the tank up to a depth ahead of the paddle's furthest position is ignored.
 
 A run is classified from the first overturning time t_b and the time of maximum
 run-up t_R:

@@ -107,7 +107,20 @@ class _Study:
     def status_line(self) -> str:
         n = {s: sum(r["status"] == s for r in self.rows) for s in ("done", "failed", "running", "pending")}
         return (f"{len(self.rows)} cases: {n['done']} done, {n['failed']} failed, {n['running']} unfinished, "
-                f"{n['pending']} not run; {len(self.plan.skipped)} skipped as unresolved. {self.physics()}")
+                f"{n['pending']} not run; {len(self.plan.skipped)} skipped as unresolved. {self.physics()}"
+                + self.made_by())
+
+    def made_by(self) -> str:
+        """The uprush versions (commits) that ran the finished cases: a study reuses the results of earlier
+        versions for an unchanged case, and a change of physics between them shows here."""
+        made: dict[str, int] = {}
+        for r in self.rows:
+            if r["status"] == "done":
+                v = f"{r.get('uprush_version') or 'unrecorded'} ({r.get('uprush_commit') or '?'})"
+                made[v] = made.get(v, 0) + 1
+        if not made:
+            return ""
+        return " Run by uprush " + ", ".join(f"{v}: {k} case{'s' if k > 1 else ''}" for v, k in sorted(made.items())) + "."
 
     def physics(self) -> str:
         """The wall model, density diffusion (and filter) and settling wait of the study's cases (they change every number);
@@ -192,12 +205,12 @@ def convergence(s: _Study, out: Path, vfolder) -> str:
 def parameter(s: _Study, out: Path, vfolder) -> str:
     md = [f"## Parameter study (Table 2, Figs 3-5), {s.tag}", "", s.status_line(), ""]
     t2 = [r for r in s.rows if r.get("paper_R_over_D") is not None]
-    table, diffs = [], []
+    table, diffs = [], []  # diffs: (|diff|, breaks in the washback)
     for r in t2:
         h_dx = r["H_over_D"] * r["depth_m"] / r["spacing_m"]
         d = _rel(r["R_over_D"], r["paper_R_over_D"]) if r["status"] == "done" else None
         if d is not None and h_dx >= 4 - 1e-9 and _regime_ok(r):
-            diffs.append(abs(d))
+            diffs.append((abs(d), r["breaking"] == "washback"))
         table.append([r["H_over_D"], r["beta_deg"], r["depth_m"], r["spacing_m"], h_dx, r["R_over_D"],
                       r["R_over_D_rest"], r["paper_R_over_D"], d, runup_law(r["H_over_D"], r["beta_deg"]),
                       r["breaking"], r["status"]])
@@ -205,8 +218,12 @@ def parameter(s: _Study, out: Path, vfolder) -> str:
                          "law (Eq. 18)", "breaking", "status"], table))
     md += ["", REST_NOTE]
     if diffs:
-        md += ["", f"Non-breaking cases with H ≥ 4Δ: **{len(diffs)}**, mean |diff| **{np.mean(diffs):.1f} %**, "
-               f"max {np.max(diffs):.1f} %, {sum(d <= 20 for d in diffs)} within 20 % of Table 2."]
+        d = np.array([a for a, _ in diffs])
+        calm = np.array([a for a, w in diffs if not w])
+        md += ["", f"Cases with H ≥ 4Δ that do not break during run-up: **{len(d)}**, mean |diff| **{d.mean():.1f} %**, "
+               f"max {d.max():.1f} %, {int((d <= 20).sum())} within 20 % of Table 2; "
+               f"{len(d) - len(calm)} of them break in the backwash"
+               + (f", and the {len(calm)} that never break give a mean |diff| of {calm.mean():.1f} %." if calm.size else ".")]
     md += against_law([r for r in t2 if r["status"] == "done"])
     md += similarity([r for r in t2 if r["status"] == "done"])
     extra = [r for r in s.done if r.get("paper_R_over_D") is None]
@@ -446,15 +463,18 @@ def viscosity(s: _Study, out: Path, vfolder) -> str:
     md = [f"## Viscosity models (Table 3), {s.tag}", "", s.status_line(), ""]
     table = []
     for r in sorted(s.rows, key=lambda r: (r["H_over_D"], r["viscosity"])):
-        back = (r["t_u_max_s"] > r["t_runup_s"]) if r["status"] == "done" else None
-        table.append([r["H_over_D"], r["viscosity"], r["R_over_D"], r.get("paper_R_over_D"),
-                      _rel(r["R_over_D"], r.get("paper_R_over_D")), r["u_max"], r.get("paper_u_max"), r["omega_max"],
+        done = r["status"] == "done"  # a failed or unfinished run's maxima are not the case's
+        back = (r["t_u_max_s"] > r["t_runup_s"]) if done else None
+        v = {k: r[k] if done else None for k in ("R_over_D", "u_max", "omega_max")}
+        table.append([r["H_over_D"], r["viscosity"], v["R_over_D"], r.get("paper_R_over_D"),
+                      _rel(v["R_over_D"], r.get("paper_R_over_D")), v["u_max"], r.get("paper_u_max"), v["omega_max"],
                       r.get("paper_omega_max"), "yes" if back else ("no" if back is not None else None),
                       "no" if r.get("paper_u_max_in_runup") else "yes", r["status"]])
     md.append(_md_table(["H/D", "viscosity", "R/D", "paper", "diff %", "u_max (m/s)", "paper", "ω_max (1/s)", "paper",
                          "u_max in backwash", "paper", "status"], table))
     md += ["", "ω_max and u_max are taken over particles with at least N neighbours (the run-up gauge's N), "
-           "so spray is excluded; the paper took ω_max over the whole domain."]
+           "so spray is excluded, from the paddle start on, at the 0.01 s samples (`output.sample_interval`); "
+           "the paper took ω_max over the whole domain."]
     return "\n".join(md)
 
 

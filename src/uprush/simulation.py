@@ -78,7 +78,8 @@ class Simulation:
         self.runup_body = RunupGauge(self.case.tank.depth, nmin, model.wave.t_start, min_piece=self.droplet_size)
         tank = model.tank
         self.breaking = BreakingDetector(
-            self.case.particles.spacing, tank.x_piston + self.case.tank.depth + 0.5 * model.wave.stroke,
+            # a depth ahead of the paddle's furthest position: its own splash is not the wave's breaking
+            self.case.particles.spacing, tank.x_piston + model.wave.stroke + self.case.tank.depth,
             tank.x_end, tank.width if model.dim == 3 else 0.0, 2.0 * tank.height,
         )
         self.rows: list[list] = []

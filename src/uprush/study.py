@@ -57,6 +57,7 @@ TABLE_COLUMNS = [
     "label", "key", "status", "dim", "H_over_D", "beta_deg", "depth_m", "spacing_m", "viscosity", "n_fluid", "n_wall",
     "R_over_D", "t_runup_s", "R_over_D_rest", "R_over_D_body", "shoreline_rest_offset_m", "runup_law_R_over_D", "u_max", "t_u_max_s", "omega_max", "t_omega_max_s", "breaking",
     "t_break_s", "steps", "sim_time_s", "wall_s", "wall_s_per_sim_s", "particle_steps_per_s", "error",
+    "uprush_version", "uprush_commit",
 ]
 
 
@@ -340,6 +341,8 @@ def row(p: PlannedCase, d: Path) -> dict:
     for k in TABLE_COLUMNS:
         if k not in r:
             r[k] = s.get(k)
+    made = s.get("uprush") or {}
+    r["uprush_version"], r["uprush_commit"] = made.get("version"), made.get("commit")
     if r["status"] == "failed":
         err = d / "error.json"
         r["error"] = json.loads(err.read_text())["error"] if err.exists() else _reason(s)

@@ -58,5 +58,5 @@ def profiles(folder: Path, H_over_d: float) -> dict[str, np.ndarray] | None:
 def lab_runup_at(folder: Path, H_over_d: float, tol: float = 0.01) -> float | None:
     """Mean lab R/d of the experiments within ``tol`` of H/d (None if none)."""
     d = runup(folder)
-    sel = np.abs(d["H_over_d"] - H_over_d) <= tol
+    sel = np.abs(d["H_over_d"] - H_over_d) <= tol * (1 + 1e-9)  # H/d 0.09 is within 0.01 of 0.1
     return float(d["R_over_d"][sel].mean()) if sel.any() else None

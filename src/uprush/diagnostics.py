@@ -37,6 +37,17 @@ def extremes(model, nmin):
     return float(speed), float(omega)
 
 
+def maxima_about(t, v, t_start):
+    """(largest v at t >= t_start, its first time, largest v before t_start) of sampled v(t); None where no
+    sample: the wave's extreme and the settling's apart."""
+    t, v = np.asarray(t, dtype=float), np.asarray(v, dtype=float)
+    after = np.flatnonzero(t >= t_start)
+    before = v[t < t_start]
+    k = after[np.argmax(v[after])] if after.size else None
+    return (float(v[k]) if k is not None else None, float(t[k]) if k is not None else None,
+            float(before.max()) if before.size else None)
+
+
 def surface_elevation(model, x_gauges, nmin):
     """eta at each gauge x (nan where no attached fluid is under it)."""
     dx = model.case.particles.spacing

@@ -83,8 +83,6 @@ class Simulation:
             tank.x_end, tank.width if model.dim == 3 else 0.0, 2.0 * tank.height,
         )
         self.rows: list[list] = []
-        self.u_max = (0.0, float("nan"))  # (value, time)
-        self.omega_max = (0.0, float("nan"))
         self.dt0 = None
         self.wall_s = 0.0
         self.dt = 0.0  # the last step taken
@@ -113,11 +111,6 @@ class Simulation:
         if self._ep0 is None:
             self._ep0 = ep
         u, w = diagnostics.extremes(m, nmin)
-        if m.t >= m.wave.t_start:  # the wave's extremes, as the run-up: not the lattice's start-up while settling
-            if u > self.u_max[0]:
-                self.u_max = (u, m.t)
-            if w > self.omega_max[0]:
-                self.omega_max = (w, m.t)
         xs, zs = self.runup.last
         xp, up = m.paddle(m.t)
         eta = diagnostics.surface_elevation(m, self.case.output.gauges, nmin)
@@ -249,8 +242,6 @@ class Simulation:
         if self.snapshots:
             self.snapshots.entries = [tuple(e) for e in d["snapshots"]]
         self.rows = [list(r) for r in np.asarray(d["rows"]).tolist()]
-        # from the samples (a checkpoint of uprush < 0.5.5 holds maxima over the settling too)
-        self.u_max, self.omega_max = self._wave_max("u_max"), self._wave_max("omega_max")
         self.next_profile = d["next_profile"]
         self.profile_rows = [list(r) for r in np.asarray(d["profile_rows"]).tolist()]
         if self.checkpoint_every:
@@ -392,18 +383,14 @@ class Simulation:
         before = [r[k] for r in self.rows if r[0] <= t + 1e-12]
         return float(before[-1]) if before else float("nan")
 
-    def _wave_max(self, column: str) -> tuple[float, float]:
-        """(largest sampled ``column`` from the paddle start on, its time); (0, nan) if none."""
+    def _maxima(self, column: str) -> dict:
+        """The wave's maximum of a sampled ``column`` (from the paddle start on, as the run-up: not the lattice's
+        start-up while settling), its time, and the settling's maximum apart."""
         k = self.header.index(column)
-        after = [(r[k], r[0]) for r in self.rows if r[0] >= self.model.wave.t_start]
-        return max(after) if after else (0.0, float("nan"))
-
-    def _settling_max(self, column: str) -> float:
-        """Largest sampled ``column`` before the paddle start (nan if none): the start-up transient of the
-        lattice, which the summary's u_max and omega_max leave out."""
-        k = self.header.index(column)
-        before = [r[k] for r in self.rows if r[0] < self.model.wave.t_start]
-        return float(max(before)) if before else float("nan")
+        rows = np.array([(r[0], r[k]) for r in self.rows], dtype=float).reshape(-1, 2)
+        v, t, settling = diagnostics.maxima_about(rows[:, 0], rows[:, 1], self.model.wave.t_start)
+        return {column: 0.0 if v is None else v, f"t_{column}_s": float("nan") if t is None else t,
+                f"{column}_settling": float("nan") if settling is None else settling}
 
     def summary(self, status: str = "completed", reason: dict | None = None) -> dict:
         m = self.model
@@ -427,12 +414,8 @@ class Simulation:
             "t_runup_rest_s": t_rest,
             "shoreline_rest_offset_m": z_rest - D,
             "kinetic_at_paddle_start_J": self._kinetic_at(m.wave.t_start),
-            "u_max": self.u_max[0],
-            "t_u_max_s": self.u_max[1],
-            "omega_max": self.omega_max[0],
-            "t_omega_max_s": self.omega_max[1],
-            "u_max_settling": self._settling_max("u_max"),
-            "omega_max_settling": self._settling_max("omega_max"),
+            **self._maxima("u_max"),
+            **self._maxima("omega_max"),
             "last_good_t_s": self._good[0] if self._good else None,
             "droplets_out_of_band_max": int(max((r[13] for r in self.rows), default=0)),
             "breaking": self.breaking.regime(self.runup.t_R),

@@ -48,7 +48,7 @@ import numpy as np
 import tomli_w
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
-from . import __version__, output, rundir
+from . import __version__, diagnostics, output, rundir
 from . import case as case_mod
 from .runup import rest_referenced
 
@@ -368,15 +368,9 @@ def _extremes_from_samples(path: Path, t_start: float) -> dict:
     """u_max and omega_max from the samples after the paddle start, for runs made before 0.5.5, whose
     summaries took them over the settling too (the lattice's start-up outran an H/D = 0.1 wave)."""
     ts = np.genfromtxt(path, delimiter=",", names=True)
-    t = ts["t"]
-    after, before = t >= t_start, t < t_start
     out = {}
     for name in ("u_max", "omega_max"):
-        v = ts[name]
-        k = np.flatnonzero(after)[np.argmax(v[after])] if after.any() else None
-        out[name] = float(v[k]) if k is not None else None
-        out[f"t_{name}_s"] = float(t[k]) if k is not None else None
-        out[f"{name}_settling"] = float(v[before].max()) if before.any() else None
+        out[name], out[f"t_{name}_s"], out[f"{name}_settling"] = diagnostics.maxima_about(ts["t"], ts[name], t_start)
     return out
 
 

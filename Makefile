@@ -22,7 +22,8 @@ bench: setup         ## 3-D throughput benchmark (particle-steps/s, pair interac
 	$(BIN)/python benchmarks/bench_forces.py
 
 # a study with a failed case exits 1; the leading '-' carries on, and the report lists the failure
-validate: setup      ## the 2-D versions of the four studies and their report, into runs/validate
+validate: setup      ## the slow tests, the 2-D versions of the four studies and their report, into runs/validate
+	-$(BIN)/python -m pytest -q -m slow
 	-$(BIN)/uprush study bp4 --dim 2 --out runs/validate/bp4-2d --no-progress
 	-$(BIN)/uprush study convergence --dim 2 --out runs/validate/convergence-2d --no-progress
 	-$(BIN)/uprush study viscosity --dim 2 --out runs/validate/viscosity-2d --no-progress

@@ -17,9 +17,11 @@ CONFIGS = {
 }
 
 
-@pytest.fixture(scope="module", params=list(CONFIGS))
+@pytest.fixture(scope="module", params=["monaghan-kajtar", pytest.param("adami-h1.5", marks=pytest.mark.slow)])
 def wave_run(request):
-    """The wave on the default MK walls, and on Adami walls with h = 1.5 dx (lattice SPH gradient within 0.3 %)."""
+    """The wave on the default MK walls, and on Adami walls with h = 1.5 dx (lattice SPH gradient within 0.3 %);
+    the Adami run, not the default configuration, is marked slow (6 min of the suite's 36 on the slow day of
+    0.5.5) and runs in `make validate`."""
     gauges = [4 * D, 5 * D, 8 * D]
     c = case.from_dict({
         "name": "flat", "dim": 2,

@@ -3,6 +3,9 @@
 Without a stabiliser the demo stops at t = 5.17 s with a particle through the floor (README, Physics);
 with the hydrostatic-aware Shepard filter every 20 steps it runs to the end and climbs the beach as
 the run-up law says.
+
+A second demo-length run of a configuration that is not the default: marked slow (5.5 min of the
+suite's 36 on the slow day of 0.5.5), run by `make validate`.
 """
 
 import pytest
@@ -10,6 +13,8 @@ import pytest
 from uprush import case
 from uprush.model import Model
 from uprush.simulation import Simulation
+
+pytestmark = pytest.mark.slow
 
 RUNUP_LAW = 0.2639  # Eq. 18, 2.831 sqrt(cot 20 deg) 0.1^1.25, for the demo wave
 

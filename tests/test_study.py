@@ -149,6 +149,33 @@ def test_wave_extremes_of_an_older_summary_are_taken_after_the_paddle_start(four
         assert s["u_max"] == pytest.approx(ts["u_max"][after].max(), rel=1e-12)
 
 
+def test_breaking_regime_is_taken_against_the_body_of_waters_runup_time(four, on_cluster, tmp_path):
+    """A break after the body of water's run-up peak is in the washback even where beads kept the paper gauge
+    climbing past it (summaries before 0.5.6 classed it ``runup`` against the paper gauge's later t_R); one
+    before it is in the run-up."""
+    import shutil
+
+    import pandas as pd
+
+    out, _ = on_cluster
+    old = tmp_path / "s"
+    shutil.copytree(out, old)
+    expected = {}
+    for k, d in enumerate(sorted((old / "cases").iterdir())):
+        f = d / "summary.json"
+        s = json.loads(f.read_text())
+        s["t_break_s"] = s["t_runup_body_s"] + (0.01 if k % 2 == 0 else -0.01)
+        s["t_runup_s"] = s["t_break_s"] + 0.5  # the beads' late maximum
+        s["breaking"] = "runup"  # the rule against the paper gauge
+        f.write_text(json.dumps(s))
+        expected[d.name] = "washback" if k % 2 == 0 else "runup"
+    (old / "table.parquet").unlink()
+    res = CliRunner().invoke(app, ["study", str(four), "--out", str(old), "--no-progress"])
+    assert res.exit_code == 0, res.output
+    table = pd.read_parquet(old / "table.parquet")
+    assert dict(zip(table["key"], table["breaking"])) == expected
+
+
 def test_cost_estimate_orders_cases_as_they_ran(four, on_cluster):
     """The estimate a study uses to start its costliest cases first is within a factor 1.5 of the
     fluid particle-steps the cases took."""

@@ -9,11 +9,15 @@ above the bed.  Only particles with at least 4 fluid neighbours (part of the bod
 not spray) count, and the tank up to a depth ahead of the paddle's furthest position is ignored.
 
 A run is classified from the first overturning time t_b and the time of maximum
-run-up t_R:
+run-up t_R of the *body of water* (``runup``: the body gauge):
 
 * ``none``      no overturning,
 * ``runup``     t_b <= t_R: the wave breaks while running up,
 * ``washback``  t_b > t_R: it breaks in the backwash.
+
+The paper's gauge is not used for t_R: where the run-up film breaks into beads that
+creep on up the beach (BP4 at d/dx = 30: its R +87 % over the body's), its maximum
+comes late, and a break in the backwash of the body would be classed ``runup``.
 
 Theory gives two limits of the same form (Eqs. 19-20 of Shadloo et al.):
 
@@ -105,6 +109,13 @@ def overturned_column(pos, nnb, dx, x_min, x_max, y_max, z_max, min_jet, min_gap
     return np.nan, np.nan
 
 
+def regime(t_break, t_runup) -> str:
+    """``none`` (t_break None), ``runup`` (t_break <= t_runup) or ``washback``."""
+    if t_break is None:
+        return "none"
+    return "runup" if t_break <= t_runup else "washback"
+
+
 class BreakingDetector:
     """Records the first overturning (time and place) of a run."""
 
@@ -121,6 +132,4 @@ class BreakingDetector:
             self.t_break, self.where = t, (float(x), float(z))
 
     def regime(self, t_runup):
-        if self.t_break is None:
-            return "none"
-        return "runup" if self.t_break <= t_runup else "washback"
+        return regime(self.t_break, t_runup)

@@ -418,7 +418,7 @@ class Simulation:
             **self._maxima("omega_max"),
             "last_good_t_s": self._good[0] if self._good else None,
             "droplets_out_of_band_max": int(max((r[13] for r in self.rows), default=0)),
-            "breaking": self.breaking.regime(self.runup.t_R),
+            "breaking": self.breaking.regime(self.runup_body.t_R),  # the body of water's run-up time
             "t_break_s": self.breaking.t_break,
             "break_xz_m": self.breaking.where,
             "n_fluid": m.n_fluid,

@@ -48,7 +48,7 @@ import numpy as np
 import tomli_w
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
-from . import __version__, diagnostics, output, rundir
+from . import __version__, breaking, diagnostics, output, rundir
 from . import case as case_mod
 from .runup import rest_referenced
 
@@ -338,6 +338,8 @@ def row(p: PlannedCase, d: Path) -> dict:
             s.update(_from_samples(d / "timeseries.csv", s["resolved"]["paddle_start"], c.tank.depth))
         if "u_max_settling" not in s and (d / "timeseries.csv").exists():
             s.update(_extremes_from_samples(d / "timeseries.csv", s["resolved"]["paddle_start"]))
+        if s.get("t_runup_body_s") is not None and "breaking" in s:  # before 0.5.6: the paper gauge's t_R
+            s["breaking"] = breaking.regime(s.get("t_break_s"), s["t_runup_body_s"])
     for k in TABLE_COLUMNS:
         if k not in r:
             r[k] = s.get(k)

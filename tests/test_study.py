@@ -400,3 +400,13 @@ def test_against_law_divides_by_eq18_per_beach():
     line = next(ln for ln in md.splitlines() if ln.startswith("| 30 "))
     assert "| 0.4 | 0.1 0.2 | 1 | 0.9 | 1.1 | 1.2 | 1.1 | 1.3 |" in line
     assert report.against_law(rows[2:]) == []
+
+
+def test_power_fit_recovers_a_power_law():
+    """Eq. 22's form fitted to R/D = 3.149 (H/D)^0.51 (the paper's Eq. 22) gives its coefficient and exponent
+    to 1e-10."""
+    from uprush.report import power_fit
+
+    rows = [{"H_over_D": h, "R_over_D": 3.149 * h**0.51} for h in (0.3, 0.45, 0.6, 0.7)]
+    a, b = power_fit(rows, "R_over_D")
+    assert a == pytest.approx(3.149, rel=1e-10) and b == pytest.approx(0.51, rel=1e-10)

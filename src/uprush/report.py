@@ -319,6 +319,12 @@ def _fig3(s, out):
     return _save(fig, out / f"fig3_runup_{s.dim}d.png")
 
 
+def power_fit(rows, key):
+    """(a, b) of the least-squares fit log R/D = log a + b log H/D, R/D from ``key``: Eq. 22's form."""
+    b, loga = np.polyfit(np.log([r["H_over_D"] for r in rows]), np.log([r[key] for r in rows]), 1)
+    return math.exp(loga), b
+
+
 def _fig4(s, out, md):
     fig, ax = plt.subplots(figsize=(6, 4))
     nb = [r for r in s.done if r["breaking"] == "none"]
@@ -335,11 +341,21 @@ def _fig4(s, out, md):
     # break in the washback (which Synolakis 1987 finds to follow the run-up law, Eq. 18's exponent 1.25).
     fit, which = (br, "breaking during run-up") if len(br) >= 2 else (wb, "breaking in the washback")
     if len(fit) >= 2:
-        b, loga = np.polyfit(np.log([r["H_over_D"] for r in fit]), np.log([r["R_over_D"] for r in fit]), 1)
-        ax.loglog(hd, math.exp(loga) * hd**b, "r-", lw=1, label=f"fit: {math.exp(loga):.3f} (H/D)^{b:.3f}")
-        md.append(f"\nFit of Eq. 22's form to the {len(fit)} runs {which}: **R/D = {math.exp(loga):.3f} "
+        a, b = power_fit(fit, "R_over_D")
+        ax.loglog(hd, a * hd**b, "r-", lw=1, label=f"fit: {a:.3f} (H/D)^{b:.3f}")
+        md.append(f"\nFit of Eq. 22's form to the {len(fit)} runs {which}: **R/D = {a:.3f} "
                   f"(H/D)^{b:.3f}** (paper, Eq. 22, run-up breaking: 3.149 (H/D)^0.51; Eq. 18: exponent 1.25)."
                   + ("" if fit is br else f" {len(br)} run(s) broke during run-up, too few for a fit of their own."))
+        # the pooled fit mixes beaches (Eq. 18 scales with sqrt(cot beta)) and runs whose film ran on as beads
+        body = [r for r in fit if r.get("R_over_D_body") is not None]
+        if len(body) == len(fit):
+            a, b = power_fit(fit, "R_over_D_body")
+            md.append(f"The same runs with the body of water's run-up (beads left out): {a:.3f} (H/D)^{b:.3f}.")
+        per_beach = [(beta, [r for r in fit if r["beta_deg"] == beta]) for beta in sorted({r["beta_deg"] for r in fit})]
+        per_beach = [f"β = {beta:g}°, {len(rr)} runs: {'%.3f (H/D)^%.3f' % power_fit(rr, 'R_over_D')}"
+                     for beta, rr in per_beach if len({r["H_over_D"] for r in rr}) >= 3]
+        if per_beach:
+            md.append("Per beach (three or more wave heights): " + "; ".join(per_beach) + ".")
     else:
         md.append(f"\n{len(br)} run(s) broke during run-up and {len(wb)} in the washback: too few for the Eq. 22 fit.")
     ax.set_xlabel("H/D")

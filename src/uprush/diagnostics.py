@@ -5,7 +5,9 @@
 * mass m N and volume sum m / rho (continuity conserves mass exactly; the volume
   shows the compression);
 * u_max = max |v| and omega_max = max |curl v| over particles attached to the
-  body (at least N neighbours, as for the run-up gauge); the summary keeps their
+  body (at least N neighbours, as for the run-up gauge); u_max is taken every step
+  (each sample holds the largest since the previous one), omega_max, which needs a
+  velocity-gradient pass, at the samples; the summary keeps their
   maxima from the paddle start on, as for the run-up (the lattice's start-up while
   settling moves particles faster than an H/D = 0.1 wave does: 1.23 against
   0.90 m/s in the demo), and the settling maxima apart;
@@ -13,6 +15,7 @@
   within dx of x_g, plus dx/2, minus D.
 """
 
+import numba as nb
 import numpy as np
 
 from .velocity_gradient import vorticity_magnitude
@@ -26,15 +29,24 @@ def energies(model):
     return ek, ep
 
 
+@nb.njit(cache=True)
+def max_speed(vel, nnb, nmin):
+    """max |v| over the particles with at least ``nmin`` neighbours (0 if none)."""
+    top = 0.0
+    for i in range(vel.shape[0]):
+        if nnb[i] >= nmin:
+            top = max(top, vel[i, 0] ** 2 + vel[i, 1] ** 2 + vel[i, 2] ** 2)
+    return np.sqrt(top)
+
+
 def extremes(model, nmin):
     """(u_max, omega_max) over attached particles; vorticity from a fresh gradient pass."""
     attached = model.nnb >= nmin
     if not attached.any():
         return 0.0, 0.0
-    speed = np.sqrt((model.vel[attached] ** 2).sum(axis=1)).max()
     grad = model.compute_gradient()
     omega = vorticity_magnitude(grad[attached]).max()
-    return float(speed), float(omega)
+    return float(max_speed(model.vel, model.nnb, nmin)), float(omega)
 
 
 def maxima_about(t, v, t_start):

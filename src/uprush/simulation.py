@@ -95,6 +95,7 @@ class Simulation:
         self.next_profile = 0
         self.profile_rows: list[list] = []
         self._stop = False
+        self._u_since = 0.0  # the largest attached |v| over the steps since the last sample
         gauges = self.case.output.gauges
         self.header = [
             "t", "shoreline_x", "shoreline_z", "runup", "paddle_x", "paddle_u", "kinetic", "potential",
@@ -111,6 +112,7 @@ class Simulation:
         if self._ep0 is None:
             self._ep0 = ep
         u, w = diagnostics.extremes(m, nmin)
+        u, self._u_since = max(u, self._u_since), 0.0
         xs, zs = self.runup.last
         xp, up = m.paddle(m.t)
         eta = diagnostics.surface_elevation(m, self.case.output.gauges, nmin)
@@ -221,7 +223,7 @@ class Simulation:
             "R": self.runup.R, "t_R": self.runup.t_R, "x_R": self.runup.x_R, "last": list(self.runup.last),
             "body": [self.runup_body.R, self.runup_body.t_R, self.runup_body.x_R, *self.runup_body.last],
             "dt0": self.dt0, "dt": self.dt,
-            "ep0": self._ep0, "t_break": self.breaking.t_break, "where": self.breaking.where,
+            "ep0": self._ep0, "t_break": self.breaking.t_break, "where": self.breaking.where, "u_since": self._u_since,
             "next_sample": self.next_sample, "next_snap": self.next_snap, "wall_s": self.wall_s,
             "snapshots": self.snapshots.entries if self.snapshots else [],
             "rows": np.array(self.rows, dtype=np.float64).reshape(len(self.rows), len(self.header)),
@@ -237,6 +239,7 @@ class Simulation:
         b.last = tuple(last)
         self.dt0, self.dt, self._ep0 = d["dt0"], d["dt"], d["ep0"]
         self.breaking.t_break = d["t_break"]
+        self._u_since = d.get("u_since", 0.0)  # checkpoints before 0.5.6: the sampled u_max alone
         self.breaking.where = tuple(d["where"]) if d["where"] is not None else None
         self.next_sample, self.next_snap, self.wall_s = d["next_sample"], d["next_snap"], d["wall_s"]
         if self.snapshots:
@@ -322,6 +325,7 @@ class Simulation:
                 except FloatingPointError as err:  # the step outran the Verlet-list skin
                     self._fail("time step", str(err))
                 self.update_runup()
+                self._u_since = max(self._u_since, diagnostics.max_speed(m.vel, m.nnb, self.case.min_neighbours))
                 if self.next_profile < len(self.profile_times) and m.t >= self.profile_times[self.next_profile]:
                     self.record_profile()
                 if bar:

@@ -140,6 +140,25 @@ def test_particle_through_the_beach_stops_the_run(tiny_case):
     reason = err.value.diagnosis
     assert reason["quantity"] == "wall crossing"
     assert f"id {moved} at" in reason["detail"] and "crossed a wall since t = 0 s" in reason["detail"]
+    assert "wall_k_factor" in reason["detail"]
+
+
+def test_particle_over_the_top_of_the_beach_asks_for_a_higher_tank(tiny_case):
+    """Past the back wall at the top of the beach, the wall crossing is an overtopping run-up: the message
+    names tank.height."""
+    from uprush import case
+    from uprush.model import Model
+    from uprush.simulation import InstabilityError, Simulation
+
+    model = Model(case.Case.model_validate(tiny_case))
+    sim = Simulation(model)
+    sim.sample(model.stable_dt())
+    t = model.tank
+    model.pos[7] = [t.x_end + t.wall_offset + t.dx, 0.0, t.height]
+    with pytest.raises(InstabilityError) as err:
+        sim.sample(model.stable_dt())
+    assert err.value.diagnosis["quantity"] == "wall crossing"
+    assert f"raise tank.height (now {t.height:.4g} m)" in err.value.diagnosis["detail"]
 
 
 def test_directory_of_another_case_is_refused(tiny, uninterrupted):
@@ -166,6 +185,7 @@ def test_disk_full_gives_a_clear_message(tiny, tmp_path, monkeypatch):
     result = CliRunner().invoke(app, ["run", str(tiny), "--out", str(tmp_path / "o"), "--no-progress"])
     assert result.exit_code == 4
     assert "No space left on device" in result.output and "Traceback" not in result.output
+    assert not [p for p in (tmp_path / "o").rglob("*") if ".tmp" in p.name], "a temporary file was left behind"
 
 
 def test_resume_of_a_finished_run_does_nothing(uninterrupted):
@@ -173,3 +193,70 @@ def test_resume_of_a_finished_run_does_nothing(uninterrupted):
     result = CliRunner().invoke(app, ["run", "--resume", str(uninterrupted), "--no-progress"])
     assert result.exit_code == 0 and "already complete" in result.output
     assert (uninterrupted / "summary.json").read_text() == before
+
+
+def test_rerun_over_a_finished_run_reports_it_and_runs_nothing(tiny, uninterrupted):
+    """The same case into the directory of its finished run: the run is reported and kept (before 0.5.6 it was
+    cleared and run again); --overwrite runs it again."""
+    before = {p: p.stat().st_mtime_ns for p in uninterrupted.rglob("*") if p.is_file()}
+    result = CliRunner().invoke(app, ["run", str(tiny), "--out", str(uninterrupted), "--no-progress"])
+    assert result.exit_code == 0, result.output
+    assert "already holds this case's finished run" in result.output and "R/D" in result.output
+    assert before == {p: p.stat().st_mtime_ns for p in uninterrupted.rglob("*") if p.is_file()}
+
+
+def test_failed_run_is_kept_unless_overwritten(tiny, uninterrupted, tmp_path):
+    out = tmp_path / "failed"
+    out.mkdir()
+    (out / "case.toml").write_text((uninterrupted / "case.toml").read_text())
+    (out / "summary.json").write_text(json.dumps({"status": "failed", "reason": {"quantity": "density"}}))
+    result = CliRunner().invoke(app, ["run", str(tiny), "--out", str(out), "--no-progress"])
+    assert result.exit_code == 2 and "failed run of this case" in result.output and "--overwrite" in result.output
+    assert json.loads((out / "summary.json").read_text())["status"] == "failed"
+
+
+def test_run_stopped_before_its_first_checkpoint_starts_again(tiny, uninterrupted, tmp_path):
+    """Killed before its first checkpoint, a run leaves its case file and snapshots but nothing to resume from:
+    --resume says to start it again, and the same command does (the run is deterministic: nothing is lost)."""
+    out = tmp_path / "early"
+    args = ["run", str(tiny), "--out", str(out), "--no-progress", "--set", "time.max_steps=3"]
+    assert CliRunner().invoke(app, args).exit_code == 0
+    for name in ("summary.json", "checkpoint.h5", "timeseries.csv"):  # what a kill before the first checkpoint lacks
+        (out / name).unlink()
+    assert list((out / "particles").glob("*.vtu"))
+    result = CliRunner().invoke(app, ["run", "--resume", str(out), "--no-progress"])
+    assert result.exit_code == 2 and "before its first checkpoint" in result.output
+    result = CliRunner().invoke(app, args)
+    assert result.exit_code == 0, result.output
+    assert json.loads((out / "summary.json").read_text())["status"] == "completed"
+
+
+def test_resume_after_the_final_checkpoint_adds_no_sample(uninterrupted, tmp_path):
+    """Killed between its final checkpoint and summary.json, a resumed run writes the same time series and
+    snapshots (before 0.5.6 it sampled and wrote a snapshot at the end time a second time)."""
+    import shutil
+
+    out = tmp_path / "late"
+    shutil.copytree(uninterrupted, out)
+    (out / "summary.json").unlink()
+    result = CliRunner().invoke(app, ["run", "--resume", str(out), "--no-progress"])
+    assert result.exit_code == 0, result.output
+    a, b = (np.genfromtxt(d / "timeseries.csv", delimiter=",", skip_header=1) for d in (out, uninterrupted))
+    assert a.shape == b.shape and np.array_equal(a, b, equal_nan=True)  # (a resumed run writes 0 as 0.0)
+    assert (out / "particles.pvd").read_text() == (uninterrupted / "particles.pvd").read_text()
+    assert sorted(p.name for p in (out / "particles").iterdir()) == sorted(
+        p.name for p in (uninterrupted / "particles").iterdir())
+
+
+def test_resume_of_another_versions_checkpoint_warns(uninterrupted, tmp_path):
+    """A checkpoint written by another uprush is resumed with a warning that names both versions."""
+    import shutil
+
+    out = tmp_path / "old"
+    shutil.copytree(uninterrupted, out)
+    (out / "summary.json").unlink()
+    with h5py.File(out / "checkpoint.h5", "r+") as f:
+        f.attrs["uprush"] = "0.4.0"
+    result = CliRunner().invoke(app, ["run", "--resume", str(out), "--no-progress"])
+    assert result.exit_code == 0, result.output
+    assert "written by uprush 0.4.0, this is" in result.output

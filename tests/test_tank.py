@@ -75,3 +75,28 @@ def test_fitted_beach_layer_fills_the_water_volume(dim):
     wedge_lack = 0.5 * dx * D / np.sin(np.radians(beta)) / (D * 1.0 + 0.5 * D * D / tb)
     assert got["fitted"] == pytest.approx(1.0, abs=2 * dx * dx / area)
     assert 1.0 - got["lattice"] == pytest.approx(wedge_lack, rel=0.5)
+
+
+@pytest.mark.parametrize("width, dx, columns", [(0.13, 0.03, 4), (0.3, 0.025, 12), (0.4, 0.02, 20)])
+def test_3d_width_is_whole_columns_that_the_water_fills(width, dx, columns):
+    """The 3-D width is rounded to whole spacings and the side walls follow it: the lattice's columns reach
+    dx/2 from both walls, so no water is missing across the tank (before 0.5.6 a part column was dropped,
+    3.5 % of the water at W = 0.4, dx = 0.03, and floating point dropped one of W = 0.3, dx = 0.025's 12)."""
+    c = case.from_dict({"name": "t", "dim": 3, "tank": {"depth": 0.4, "beach_angle_deg": 20.0, "l1": 0.6,
+                                                        "width": width}, "particles": {"spacing": dx}})
+    m = Model(c)
+    t, o = m.tank, m.resolved.wall_offset
+    ys = np.unique(m.pos[:, 1].round(9))
+    assert len(ys) == columns and t.width == pytest.approx(columns * dx, rel=1e-12)
+    assert ys[0] == pytest.approx(0.5 * dx, rel=1e-9) and ys[-1] == pytest.approx(t.width - 0.5 * dx, rel=1e-9)
+    for y_wall in (-o, t.width + o):  # the side walls (the floor and beach overhang them by a kernel reach)
+        assert (np.abs(m.wpos[:, 1] - y_wall) < 1e-12).sum() > 100
+
+
+def test_a_rounded_length_is_not_rounded_again():
+    """tank.l1 = 2.3 at dx = 0.02 (2.3 / 0.02 = 114.99999999999999): the tank is 2.30 m long, as the resolved
+    case says (before 0.5.6 the tank builder rounded it up to 2.32 m)."""
+    c = case.from_dict({"name": "t", "dim": 2, "tank": {"depth": 0.4, "beach_angle_deg": 20.0, "l1": 2.3},
+                        "particles": {"spacing": 0.02}})
+    m = Model(c)
+    assert m.tank.l1 == pytest.approx(m.resolved.l1, rel=1e-12) and m.tank.l1 == pytest.approx(2.3, rel=1e-12)

@@ -82,6 +82,15 @@ def save(path: Path, model, sim_state: dict, case_toml: str):
         raise
 
 
+def written_by(path: Path) -> str:
+    """The uprush version that wrote a checkpoint."""
+    try:
+        with h5py.File(path, "r") as f:
+            return str(f.attrs["uprush"])
+    except (OSError, KeyError) as err:
+        raise CheckpointError(f"{path}: not a readable uprush checkpoint ({err})") from None
+
+
 def read_case_toml(path: Path) -> str:
     """The case a checkpoint belongs to, as TOML."""
     try:

@@ -19,7 +19,7 @@ from typing import List, Optional
 import typer
 
 from . import case as case_mod
-from . import checkpoint, rundir
+from . import __version__, checkpoint, rundir
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, help="SPH simulation of solitary-wave run-up.")
 _debug = {"on": False}
@@ -100,7 +100,12 @@ def run(
             _fail(2, "missing CASE: a built-in case name (see `uprush cases`) or a TOML file")
         c = _load(case, set_)
         out = out or Path("runs") / c.name
-        rundir.claim(out, c, overwrite)
+        try:
+            rundir.claim(out, c, overwrite)
+        except rundir.AlreadyComplete as err:
+            typer.echo(f"uprush: {err}")
+            _report(json.loads((out / "summary.json").read_text()))
+            return
         _set_threads(threads)
         from .model import Model
         from .simulation import Simulation
@@ -121,8 +126,15 @@ def _resume(out: Path, every, threads, progress):
 
     ckpt = out / checkpoint.FILENAME
     if not ckpt.exists():
-        _fail(2, f"--resume {out}: no {checkpoint.FILENAME} there (was the run started with this uprush?)")
+        hint = ("the run stopped before its first checkpoint: start it again with the `uprush run` command "
+                "that began it" if (out / rundir.CASE_FILE).exists() else "was the run started with this uprush?")
+        _fail(2, f"--resume {out}: no {checkpoint.FILENAME} there ({hint})")
     _set_threads(threads)
+    version = checkpoint.written_by(ckpt)
+    if version != __version__:
+        typer.echo(f"uprush: warning: the checkpoint was written by uprush {version}, this is {__version__}: the run "
+                   "goes on with this version's code (derived numbers such as c0 and K are recomputed), so it need not "
+                   "match an uninterrupted run of either")
     sim = Simulation.resume(out, Model, progress=progress, checkpoint_every=every)
     m = sim.model
     if m.t >= m.resolved.end_time - 1e-12 and rundir.status(out) == "completed":

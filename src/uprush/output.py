@@ -103,8 +103,14 @@ def write_points_vtu(path: Path, points: np.ndarray, data: dict[str, np.ndarray]
     cells = [("vertex", np.arange(len(points), dtype=np.int64).reshape(-1, 1))]
     mesh = meshio.Mesh(points, cells, point_data={k: np.ascontiguousarray(v) for k, v in data.items()})
     tmp = path.with_name(f".{path.stem}.tmp{path.suffix}")
-    mesh.write(tmp, file_format="vtu", binary=True)
-    os.replace(tmp, path)
+    try:
+        mesh.write(tmp, file_format="vtu", binary=True)
+        with open(tmp, "rb+") as f:
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
 
 
 class SnapshotSeries:

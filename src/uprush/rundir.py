@@ -4,7 +4,11 @@ A run writes ``case.toml`` (the resolved case) first, then its results.  Before
 any work starts, ``claim`` refuses a directory that would lose someone's results:
 
 * one that holds a *different* case (the differing fields are named),
-* one that holds an unfinished run of the same case (it can be resumed),
+* one that holds an unfinished run of the same case with a checkpoint (it can be
+  resumed; one stopped before its first checkpoint starts again, which loses
+  nothing: the run is deterministic),
+* one that holds a finished run of the same case (``AlreadyComplete``: the caller
+  reports it) or a failed one,
 * one that is not empty and holds no uprush run at all,
 
 unless ``overwrite`` is given, in which case only the files uprush writes are
@@ -28,6 +32,10 @@ OUTPUT_DIRS = ("particles",)
 
 class RunDirError(ValueError):
     """The output directory cannot take this run."""
+
+
+class AlreadyComplete(RunDirError):
+    """The output directory holds this case's finished run."""
 
 
 def _flat(d: dict, prefix="") -> dict:
@@ -79,9 +87,15 @@ def claim(out: Path, case: case_mod.Case, overwrite: bool = False):
             raise RunDirError(f"--out {out}: already holds a different case ({'; '.join(diff[:6])}"
                               f"{'; ...' if len(diff) > 6 else ''}); choose another directory or pass --overwrite")
         st = status(out)
-        if st in ("running", "interrupted"):
+        if st in ("running", "interrupted") and (out / checkpoint.FILENAME).exists():
             raise RunDirError(f"--out {out}: holds an unfinished run of this case; continue it with "
                               f"`uprush run --resume {out}` or start again with --overwrite")
+        if st == "completed":
+            raise AlreadyComplete(f"--out {out}: already holds this case's finished run; pass --overwrite to run "
+                                  "it again")
+        if st == "failed":
+            raise RunDirError(f"--out {out}: holds a failed run of this case (summary.json says where and why); "
+                              "pass --overwrite to run it again")
     clear(out)
 
 

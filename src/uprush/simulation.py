@@ -88,7 +88,7 @@ class Simulation:
         self.dt = 0.0  # the last step taken
         self.next_sample = self.next_snap = model.t
         self.checkpoint_every = checkpoint_every
-        self.next_checkpoint = model.t + checkpoint_every.value if checkpoint_every else None
+        self.next_checkpoint = self._first_checkpoint() if checkpoint_every else None
         self._good = None  # (t, pos, vel, rho, ids) at the last sample that passed every check
         self.profile_times = [profiles.model_time(ts, model.wave, tank, self.case.physics.g)
                               for ts in self.case.output.profile_t_star]
@@ -163,6 +163,8 @@ class Simulation:
         if bad.size:
             hint = "lower time.cfl or raise physics.c0" if m.adami else "raise physics.wall_k_factor or lower time.cfl"
             i = bad[np.argmax(np.linalg.norm(m.vel[bad], axis=1))]
+            if x[i] > t.x_end + o or z[i] > t.height - 2.0 * t.dx:  # over the top of the beach, not through it
+                hint = f"the run-up reached the top of the beach: raise tank.height (now {t.height:.4g} m)"
             since = self._good[0] if self._good else 0.0
             self._fail("wall crossing", f"{bad.size} fluid particle(s) crossed a wall since t = {since:.4g} s; fastest "
                        f"id {m.ids[i]} at {m.pos[i].round(4).tolist()} with velocity {m.vel[i].round(3).tolist()} m/s "
@@ -248,7 +250,7 @@ class Simulation:
         self.next_profile = d["next_profile"]
         self.profile_rows = [list(r) for r in np.asarray(d["profile_rows"]).tolist()]
         if self.checkpoint_every:
-            self.next_checkpoint = self.model.t + self.checkpoint_every.value
+            self.next_checkpoint = self._first_checkpoint()
 
     @classmethod
     def resume(cls, out_dir, model_factory, **kwargs) -> "Simulation":
@@ -278,6 +280,12 @@ class Simulation:
         output.write_csv(self.out_dir / "timeseries.csv", self.header, self.rows)
         if self.profile_times:
             output.write_csv(self.out_dir / "profiles.csv", self.PROFILE_HEADER, self.profile_rows)
+
+    def _first_checkpoint(self) -> float:
+        """When the first checkpoint of this run is due: simulated seconds from now, or wall minutes from the
+        start of ``run`` (a resumed run's clock starts again)."""
+        every = self.checkpoint_every
+        return (self.model.t if every.unit == "s" else 0.0) + every.value
 
     def _checkpoint_due(self, wall_start) -> bool:
         every = self.checkpoint_every
@@ -330,8 +338,9 @@ class Simulation:
                     self.record_profile()
                 if bar:
                     bar.update(m.t, m.steps - steps0, time.perf_counter() - start)
-            self.sample(self.dt)
-            if self.snapshots:
+            if not self.rows or self.rows[-1][0] < m.t:  # a resumed finished run has its last sample already
+                self.sample(self.dt)
+            if self.snapshots and (not self.snapshots.entries or self.snapshots.entries[-1][0] < m.t):
                 self.snapshot()
         except InstabilityError as err:
             self.wall_s = wall0 + time.perf_counter() - start
@@ -434,7 +443,7 @@ class Simulation:
             "wall_s_per_sim_s": self.wall_s / max(m.t, 1e-300),
             "runup_law_R_over_D": m.resolved.runup_law_R_over_D,
             "resolved": m.resolved.as_dict(),
-            "tank": {"l1": m.tank.l1, "l2": m.tank.l2, "height": m.tank.height, "x_toe": m.tank.x_toe,
+            "tank": {"l1": m.tank.l1, "l2": m.tank.l2, "width": m.tank.width if m.dim == 3 else None, "height": m.tank.height, "x_toe": m.tank.x_toe,
                      "x_shore": m.tank.x_shore, "x_piston": m.tank.x_piston},
             "case": self.case.model_dump(mode="json"),
         }

@@ -243,12 +243,17 @@ def build_tank(
     dx/2 from it, dx apart along the slope, up to the top layer: dx/2 + (L - dx) per unit length of a
     layer L thick, on average the full volume.
 
+    In 3-D the width is rounded to the nearest whole number of spacings (0.39 m for W = 0.4 m at
+    dx = 0.03 m), the side walls with it, so the lattice fills the tank and the settled depth is D.
+
     ``wall_layers`` > 1 lays that many nested shells, spacing dx apart from ``wall_offset`` outward (the
     ghost walls of ``wall_pressure``); one shell is a Monaghan-Kajtar sheet of spacing dx / ``wall_ratio``.
     """
     if l1 is None:
         l1 = auto_l1(H, D, g)
-    l1 = np.ceil(l1 / dx) * dx
+    l1 = np.ceil(l1 / dx - 1e-9) * dx  # as case.resolve: a length it rounded stays as it is
+    if dim == 3:  # whole columns across: a part column would leave the water short of the width (Δ = 0.03, W = 0.4)
+        width = max(1, round(width / dx)) * dx
     if height is None:
         height = auto_height(H, D, beta_deg, dx)
     cb, sb = np.cos(np.radians(beta_deg)), np.sin(np.radians(beta_deg))
@@ -284,7 +289,7 @@ def build_tank(
         row = row[row[:, 1] <= zs[-1] + 1e-12]
         xz = np.vstack([xz, row])
         rho_xz = np.concatenate([rho_xz, np.interp(row[:, 1], zs, rhos)])
-    ys = np.zeros(1) if dim == 2 else 0.5 * dx + dx * np.arange(int(np.floor(width / dx)))
+    ys = np.zeros(1) if dim == 2 else 0.5 * dx + dx * np.arange(round(width / dx))
     fluid = _lift(xz, ys)
     rho = np.tile(rho_xz, len(ys))
     return Tank(dim, dx, D, beta_deg, width, float(l1), float(height), xp, float(o), layer_mass * dx ** (dim - 1),

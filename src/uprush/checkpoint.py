@@ -82,22 +82,22 @@ def save(path: Path, model, sim_state: dict, case_toml: str):
         raise
 
 
-def written_by(path: Path) -> str:
-    """The uprush version that wrote a checkpoint."""
+def _attribute(path: Path, name: str) -> str:
     try:
         with h5py.File(path, "r") as f:
-            return str(f.attrs["uprush"])
+            return str(f.attrs[name])
     except (OSError, KeyError) as err:
         raise CheckpointError(f"{path}: not a readable uprush checkpoint ({err})") from None
+
+
+def written_by(path: Path) -> str:
+    """The uprush version that wrote a checkpoint."""
+    return _attribute(path, "uprush")
 
 
 def read_case_toml(path: Path) -> str:
     """The case a checkpoint belongs to, as TOML."""
-    try:
-        with h5py.File(path, "r") as f:
-            return str(f.attrs["case_toml"])
-    except (OSError, KeyError) as err:
-        raise CheckpointError(f"{path}: not a readable uprush checkpoint ({err})") from None
+    return _attribute(path, "case_toml")
 
 
 def load(path: Path) -> tuple[dict, dict]:

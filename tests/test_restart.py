@@ -197,7 +197,7 @@ def test_resume_of_a_finished_run_does_nothing(uninterrupted):
 
 def test_rerun_over_a_finished_run_reports_it_and_runs_nothing(tiny, uninterrupted):
     """The same case into the directory of its finished run: the run is reported and kept (before 0.5.6 it was
-    cleared and run again); --overwrite runs it again."""
+    cleared and run again)."""
     before = {p: p.stat().st_mtime_ns for p in uninterrupted.rglob("*") if p.is_file()}
     result = CliRunner().invoke(app, ["run", str(tiny), "--out", str(uninterrupted), "--no-progress"])
     assert result.exit_code == 0, result.output

@@ -81,7 +81,7 @@ def test_fitted_beach_layer_fills_the_water_volume(dim):
 def test_3d_width_is_whole_columns_that_the_water_fills(width, dx, columns):
     """The 3-D width is rounded to whole spacings and the side walls follow it: the lattice's columns reach
     dx/2 from both walls, so no water is missing across the tank (before 0.5.6 a part column was dropped,
-    3.5 % of the water at W = 0.4, dx = 0.03, and floating point dropped one of W = 0.3, dx = 0.025's 12)."""
+    2.5 % of the water at W = 0.4, dx = 0.03, and floating point dropped one of W = 0.3, dx = 0.025's 12)."""
     c = case.from_dict({"name": "t", "dim": 3, "tank": {"depth": 0.4, "beach_angle_deg": 20.0, "l1": 0.6,
                                                         "width": width}, "particles": {"spacing": dx}})
     m = Model(c)

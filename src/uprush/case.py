@@ -23,7 +23,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_valida
 from . import profiles
 from .boundary import equilibrium_gap, hydrostatic_k
 from .eos import tait_b
-from .tank import auto_height, auto_l1, expected_runup, piston_x, runup_law, smallest_runup
+from .tank import auto_height, auto_l1, expected_runup, piston_x, runup_law, smallest_runup, whole_spacings
 from .wavemaker import Goring
 
 
@@ -434,7 +434,7 @@ def resolve(case: Case) -> Resolved:
     u_ref, c0 = speeds(case)
     mk_k, offset = wall_k(case, u_ref, c0)
     l1 = case.tank.l1 if case.tank.l1 is not None else auto_l1(H, D, g)
-    l1 = math.ceil(l1 / dx - 1e-9) * dx
+    l1 = whole_spacings(l1, dx)
     height = case.tank.height if case.tank.height is not None else auto_height(H, D, beta, dx)
     wave = Goring(H, D, g, t_start=case.wave.settle_time)
     if case.time.end_time is not None:

@@ -103,8 +103,7 @@ def run(
         try:
             rundir.claim(out, c, overwrite)
         except rundir.AlreadyComplete as err:
-            typer.echo(f"uprush: {err}")
-            _report(json.loads((out / "summary.json").read_text()))
+            _report_finished(out, str(err))
             return
         _set_threads(threads)
         from .model import Model
@@ -138,8 +137,7 @@ def _resume(out: Path, every, threads, progress):
     sim = Simulation.resume(out, Model, progress=progress, checkpoint_every=every)
     m = sim.model
     if m.t >= m.resolved.end_time - 1e-12 and rundir.status(out) == "completed":
-        typer.echo(f"uprush: {out} is already complete (t = {m.t:.3f} s)")
-        _report(json.loads((out / "summary.json").read_text()))
+        _report_finished(out, f"{out} is already complete (t = {m.t:.3f} s)")
         return
     typer.echo(f"uprush: resuming case {m.case.name} ({m.case.dim}-D) at t = {m.t:.4f} s (step {m.steps}), "
                f"{_threads()} thread(s), output in {out}")
@@ -157,6 +155,12 @@ def _threads():
     import numba
 
     return numba.get_num_threads()
+
+
+def _report_finished(out: Path, message: str):
+    """Say why nothing runs, then report the finished run's summary."""
+    typer.echo(f"uprush: {message}")
+    _report(json.loads((out / "summary.json").read_text()))
 
 
 def _report(s: dict):

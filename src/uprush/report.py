@@ -347,13 +347,12 @@ def _fig4(s, out, md):
                   f"(H/D)^{b:.3f}** (paper, Eq. 22, run-up breaking: 3.149 (H/D)^0.51; Eq. 18: exponent 1.25)."
                   + ("" if fit is br else f" {len(br)} run(s) broke during run-up, too few for a fit of their own."))
         # the pooled fit mixes beaches (Eq. 18 scales with sqrt(cot beta)) and runs whose film ran on as beads
-        body = [r for r in fit if r.get("R_over_D_body") is not None]
-        if len(body) == len(fit):
+        if all(r.get("R_over_D_body") is not None for r in fit):
             a, b = power_fit(fit, "R_over_D_body")
             md.append(f"The same runs with the body of water's run-up (beads left out): {a:.3f} (H/D)^{b:.3f}.")
-        per_beach = [(beta, [r for r in fit if r["beta_deg"] == beta]) for beta in sorted({r["beta_deg"] for r in fit})]
-        per_beach = [f"β = {beta:g}°, {len(rr)} runs: {'%.3f (H/D)^%.3f' % power_fit(rr, 'R_over_D')}"
-                     for beta, rr in per_beach if len({r["H_over_D"] for r in rr}) >= 3]
+        beaches = [[r for r in fit if r["beta_deg"] == beta] for beta in sorted({r["beta_deg"] for r in fit})]
+        per_beach = [f"β = {rr[0]['beta_deg']:g}°, {len(rr)} runs: {'%.3f (H/D)^%.3f' % power_fit(rr, 'R_over_D')}"
+                     for rr in beaches if len({r["H_over_D"] for r in rr}) >= 3]
         if per_beach:
             md.append("Per beach (three or more wave heights): " + "; ".join(per_beach) + ".")
     else:

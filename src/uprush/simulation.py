@@ -241,8 +241,8 @@ class Simulation:
         b.last = tuple(last)
         self.dt0, self.dt, self._ep0 = d["dt0"], d["dt"], d["ep0"]
         self.breaking.t_break = d["t_break"]
-        self._u_since = d.get("u_since", 0.0)  # checkpoints before 0.5.6: the sampled u_max alone
         self.breaking.where = tuple(d["where"]) if d["where"] is not None else None
+        self._u_since = d.get("u_since", 0.0)  # checkpoints before 0.5.6: the sampled u_max alone
         self.next_sample, self.next_snap, self.wall_s = d["next_sample"], d["next_snap"], d["wall_s"]
         if self.snapshots:
             self.snapshots.entries = [tuple(e) for e in d["snapshots"]]
@@ -443,8 +443,9 @@ class Simulation:
             "wall_s_per_sim_s": self.wall_s / max(m.t, 1e-300),
             "runup_law_R_over_D": m.resolved.runup_law_R_over_D,
             "resolved": m.resolved.as_dict(),
-            "tank": {"l1": m.tank.l1, "l2": m.tank.l2, "width": m.tank.width if m.dim == 3 else None, "height": m.tank.height, "x_toe": m.tank.x_toe,
-                     "x_shore": m.tank.x_shore, "x_piston": m.tank.x_piston},
+            "tank": {"l1": m.tank.l1, "l2": m.tank.l2, "width": m.tank.width if m.dim == 3 else None,
+                     "height": m.tank.height, "x_toe": m.tank.x_toe, "x_shore": m.tank.x_shore,
+                     "x_piston": m.tank.x_piston},
             "case": self.case.model_dump(mode="json"),
         }
 

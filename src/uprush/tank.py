@@ -34,6 +34,7 @@ nominal walls; the outer shells fill the corners, and the piston's shells span t
 width only, sliding between the side walls' layers.
 """
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -73,6 +74,11 @@ def auto_l1(H: float, D: float, g: float = 9.81) -> float:
 def piston_x(dx: float, h: float) -> float:
     """Rest x of the piston: the first whole spacing more than 2h from the back wall."""
     return dx * float(np.ceil(2.0 * h / dx + 1e-9))
+
+
+def whole_spacings(length: float, dx: float) -> float:
+    """``length`` rounded up to whole particle spacings (a length already whole, up to round-off, stays)."""
+    return math.ceil(length / dx - 1e-9) * dx
 
 
 def auto_height(H: float, D: float, beta_deg: float, dx: float) -> float:
@@ -251,7 +257,7 @@ def build_tank(
     """
     if l1 is None:
         l1 = auto_l1(H, D, g)
-    l1 = np.ceil(l1 / dx - 1e-9) * dx  # as case.resolve: a length it rounded stays as it is
+    l1 = whole_spacings(l1, dx)
     if dim == 3:  # whole columns across: a part column would leave the water short of the width (Δ = 0.03, W = 0.4)
         width = max(1, round(width / dx)) * dx
     if height is None:

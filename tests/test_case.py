@@ -102,3 +102,40 @@ def test_stored_case_files_read_as_they_were_meant(tiny_case, tmp_path, monkeypa
         case.TankSpec.model_rebuild(force=True)
         case.Case.model_rebuild(force=True)
     assert case.from_dict(data).tank.beach_layer == "lattice"
+
+
+def test_a_gauge_in_the_last_spacing_of_the_rounded_tank_is_accepted(tiny_case):
+    """The tank is l1 rounded up to whole spacings long (tank.whole_spacings); a gauge a quarter spacing short of
+    its end lies inside it, though outside a tank of the unrounded l1 (0.5.6 refused it)."""
+    from uprush.model import Model
+
+    c = case.from_dict({**tiny_case, "tank": {**tiny_case["tank"], "l1": 1.333}})
+    end = Model(c).tank.x_end
+    dx = c.particles.spacing
+    inside = case.apply_overrides(c, [f"output.gauges=[{end - 0.25 * dx}]"])
+    assert case.check(inside) == []
+    outside = case.apply_overrides(c, [f"output.gauges=[{end + 0.25 * dx}]"])
+    assert [p.split(":")[0] for p in case.check(outside)] == ["output.gauges[0] = %g" % (end + 0.25 * dx)]
+
+
+def test_the_climb_time_bounds_the_sample_interval():
+    """The water climbs to R in sqrt(2 R / g) / sin(beta) (0.429 s for the demo); a sample interval over a fifth
+    of it is refused, one under it accepted."""
+    c = case.load("demo")
+    climb = case.climb_time(c.wave.height_ratio, c.tank.depth, c.tank.beach_angle_deg, c.physics.g)
+    R = case.expected_runup(0.1, 20.0) * 0.4
+    assert climb == pytest.approx((2 * R / 9.81) ** 0.5 / 0.3420201, rel=1e-6)
+    assert case.check(case.apply_overrides(c, [f"output.sample_interval={0.99 * climb / 5}"])) == []
+    problems = case.check(case.apply_overrides(c, [f"output.sample_interval={1.01 * climb / 5}"]))
+    assert len(problems) == 1 and problems[0].startswith("output.sample_interval")
+
+
+def test_profile_times_must_fall_inside_the_run():
+    """bp4's profiles at t* 15-30 lie inside its run; one before the paddle starts, or after a set end time, is
+    refused naming the field and the allowed t*."""
+    c = case.load("bp4")
+    assert case.check(c) == []
+    early = case.check(case.apply_overrides(c, ["output.profile_t_star=[-1000.0]"]))
+    assert len(early) == 1 and early[0].startswith("output.profile_t_star[0]") and "allowed" in early[0]
+    late = case.check(case.apply_overrides(c, ["output.profile_t_star=[30.0]", "time.end_time=4.0"]))
+    assert len(late) == 1 and "time.end_time" in late[0]

@@ -16,6 +16,7 @@ import pytest
 import tomli_w
 from typer.testing import CliRunner
 
+from uprush import rundir
 from uprush.cli import app
 
 UPRUSH = [sys.executable, "-m", "uprush.cli"]
@@ -54,6 +55,8 @@ def _assert_same_run(a: Path, b: Path):
     assert np.array_equal(ra, rb, equal_nan=True)
     sa, sb = (json.loads((d / "summary.json").read_text()) for d in (a, b))
     assert sa["status"] == sb["status"] == "completed"
+    # the same text, integer columns included (a resumed run wrote its droplet count as 0.0 before 0.5.7)
+    assert (a / "timeseries.csv").read_text() == (b / "timeseries.csv").read_text()
     assert sa["R_over_D"] == sb["R_over_D"] and sa["steps"] == sb["steps"]
 
 
@@ -109,6 +112,20 @@ def test_signal_stops_with_a_checkpoint_and_resumes(tiny, uninterrupted, sig):
                          capture_output=True, text=True)
     assert res.returncode == 0, res.stderr
     _assert_same_run(out, uninterrupted)
+
+
+def test_second_interrupt_stops_at_once_with_code_130(tiny, tmp_path, monkeypatch):
+    """A second Ctrl-C stops at once, raising KeyboardInterrupt wherever the run is (the first waits for the step
+    boundary and its checkpoint): exit 130 with a message, not click's 'Aborted!' and 1."""
+    from uprush.simulation import Simulation
+
+    def second_ctrl_c(self, *args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(Simulation, "run", second_ctrl_c)
+    result = CliRunner().invoke(app, ["run", str(tiny), "--out", str(tmp_path / "twice"), "--no-progress"])
+    assert result.exit_code == 130, result.output
+    assert "Aborted" not in result.output and "--resume" in result.output
 
 
 def test_injected_instability_stops_with_a_diagnosis(tiny, tmp_path):
@@ -224,6 +241,7 @@ def test_run_stopped_before_its_first_checkpoint_starts_again(tiny, uninterrupte
     for name in ("summary.json", "checkpoint.h5", "timeseries.csv"):  # what a kill before the first checkpoint lacks
         (out / name).unlink()
     assert list((out / "particles").glob("*.vtu"))
+    assert rundir.status(out) == "started" and not rundir.resumable(out)
     result = CliRunner().invoke(app, ["run", "--resume", str(out), "--no-progress"])
     assert result.exit_code == 2 and "before its first checkpoint" in result.output
     result = CliRunner().invoke(app, args)

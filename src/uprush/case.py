@@ -35,7 +35,7 @@ class TankSpec(_Section):
     depth: float = Field(0.4, gt=0.0, le=100.0, description="still-water depth D (m)")
     beach_angle_deg: float = Field(20.0, ge=1.0, le=60.0, description="beach slope beta (degrees)")
     width: float = Field(0.4, gt=0.0, le=100.0, description="tank width W (m), 3-D only")
-    l1: Optional[float] = Field(None, gt=0.0, description="constant-depth length (m); default S + L/2")
+    l1: Optional[float] = Field(None, gt=0.0, le=1000.0, description="constant-depth length (m); default S + L/2")
     height: Optional[float] = Field(None, gt=0.0, description="tank height (m); default D + 1.5 R_law + 4 dx")
     beach_layer: Literal["lattice", "fitted"] = Field(
         "lattice", description="water over the beach: the lattice cut dx/2 from it, or cut dx from it with a row "
@@ -128,7 +128,10 @@ class TimeSpec(_Section):
 
 class OutputSpec(_Section):
     snapshot_interval: float = Field(0.5, gt=0.0, description="simulated time between particle snapshots (s)")
-    sample_interval: float = Field(0.01, gt=0.0, description="simulated time between diagnostics samples (s)")
+    sample_interval: float = Field(
+        0.01, gt=0.0, le=10.0, description="simulated time between diagnostics samples (s); at most a fifth of the "
+        "expected climb time, so the run-up gauge samples the climb five times or more (case.check)",
+    )
     gauges: list[float] = Field(default_factory=list, description="x of free-surface gauges (m)")
     profile_t_star: list[float] = Field(
         default_factory=list, description="record eta(x) at these lab times t* = t sqrt(g/D) (BP4 origin, see profiles)"
@@ -392,12 +395,33 @@ def check(case: Case) -> list[str]:
                         f"(density_diffusion.tait_root_minus_one); allowed: c0 >= {math.sqrt(140 * g * support):.3g} m/s "
                         "(physics.c0 or physics.c0_factor), or physics.diffusion_form = \"molteni-colagrossi\", "
                         "physics.density_filter = \"shepard\"")
-    l1 = case.tank.l1 if case.tank.l1 is not None else auto_l1(H, D, g)
-    x_end = piston_x(dx, case.particles.h_factor * dx) + l1 + height / math.tan(math.radians(beta))
+    l1 = whole_spacings(case.tank.l1 if case.tank.l1 is not None else auto_l1(H, D, g), dx)
+    xp = piston_x(dx, case.particles.h_factor * dx)
+    x_end = xp + l1 + height / math.tan(math.radians(beta))
     for i, xg in enumerate(case.output.gauges):
         if not 0.0 < xg < x_end:
             problems.append(f"output.gauges[{i}] = {xg:g}: outside the tank; allowed: 0 < x < {x_end:.4g} m")
+    climb = climb_time(case.wave.height_ratio, D, beta, g)
+    if case.output.sample_interval > climb / 5.0:
+        problems.append(f"output.sample_interval = {case.output.sample_interval:g}: the run-up gauge would sample the "
+                        f"water's climb up the beach ({climb:.3g} s) fewer than five times and miss its maximum; "
+                        f"allowed: <= {climb / 5.0:.3g} s")
+    t0 = profiles.time_origin(wave, SimpleNamespace(x_toe=xp + l1, x_piston=xp))  # the lab's t* = 0
+    first = (wave.t_start - t0) / math.sqrt(D / g)  # t* of the paddle start
+    last = (case.time.end_time - t0) / math.sqrt(D / g) if case.time.end_time is not None else math.inf
+    for i, ts in enumerate(case.output.profile_t_star):
+        if not first <= ts <= last:
+            problems.append(f"output.profile_t_star[{i}] = {ts:g}: outside the run, which starts its paddle at "
+                            f"t* = {first:.3g}{f' and ends (time.end_time) at t* = {last:.3g}' if last < math.inf else ''}; "
+                            f"allowed: {first:.3g} <= t* <= {last:.3g}")
     return problems
+
+
+def climb_time(height_ratio: float, D: float, beta_deg: float, g: float) -> float:
+    """Time for the water to climb to the expected run-up R (``tank.expected_runup``) up a slope of beta,
+    decelerated by gravity's along-slope part from the speed sqrt(2 g R): sqrt(2 R / g) / sin(beta)."""
+    R = expected_runup(height_ratio, beta_deg) * D
+    return math.sqrt(2.0 * R / g) / math.sin(math.radians(beta_deg))
 
 
 def wall_k_factor(case: Case) -> float:
@@ -430,7 +454,6 @@ def resolve(case: Case) -> Resolved:
     g = case.physics.g
     beta = case.tank.beach_angle_deg
     R_law = runup_law(case.wave.height_ratio, beta)
-    R_exp = expected_runup(case.wave.height_ratio, beta)
     u_ref, c0 = speeds(case)
     mk_k, offset = wall_k(case, u_ref, c0)
     l1 = case.tank.l1 if case.tank.l1 is not None else auto_l1(H, D, g)
@@ -442,8 +465,7 @@ def resolve(case: Case) -> Resolved:
     else:
         # crest leaves the paddle at t_mid, crosses l1 and the wet beach at C, climbs and falls back
         tb = math.tan(math.radians(beta))
-        climb = math.sqrt(2.0 * R_exp * D / g) / math.sin(math.radians(beta))
-        end = wave.t_mid + (l1 + D / tb) / wave.celerity + 2.0 * climb + 0.5
+        end = wave.t_mid + (l1 + D / tb) / wave.celerity + 2.0 * climb_time(case.wave.height_ratio, D, beta, g) + 0.5
         if case.output.profile_t_star:  # run past the last requested profile
             xp = piston_x(dx, case.particles.h_factor * dx)
             at = SimpleNamespace(x_toe=xp + l1, x_piston=xp)

@@ -2,7 +2,7 @@
 
 Exit codes: 0 done, 2 bad input (case file, options, output directory: nothing was
 written), 3 the run went unstable (``summary.json`` says why), 4 the output could not
-be written (disk full, permissions), 130 interrupted (a checkpoint was written).
+be written (disk full, permissions), 130 interrupted (a checkpoint was written; a second interrupt stops at once and keeps the last one).
 Errors print one line per problem and no traceback unless ``--debug``.
 """
 
@@ -45,6 +45,9 @@ def _errors():
         yield
     except typer.Exit:
         raise
+    except KeyboardInterrupt:  # a second Ctrl-C (or TERM) before the first one's checkpoint was written
+        _fail(130, "interrupted again before the checkpoint was written; the last checkpoint written, if any, "
+                   "is kept: `uprush run --resume DIR` continues from it")
     except Exception as err:
         if _debug["on"]:
             raise

@@ -53,17 +53,25 @@ def differences(a: case_mod.Case, b: case_mod.Case) -> list[str]:
 
 
 def status(out: Path) -> str | None:
-    """'completed', 'failed', 'interrupted', 'running' (a checkpoint, no summary) or None (no run)."""
+    """'completed', 'failed', 'interrupted' (from summary.json), 'running' (a checkpoint, no summary: it can be
+    resumed), 'started' (only case.toml: stopped, or still running, before its first checkpoint) or None."""
     out = Path(out)
     summary = out / "summary.json"
     if summary.exists():
         try:
             return json.loads(summary.read_text()).get("status", "completed")
         except (OSError, ValueError):
-            return "running"
-    if (out / checkpoint.FILENAME).exists() or (out / CASE_FILE).exists():
+            pass  # being replaced, or torn: go by the checkpoint
+    if (out / checkpoint.FILENAME).exists():
         return "running"
+    if (out / CASE_FILE).exists():
+        return "started"
     return None
+
+
+def resumable(out: Path) -> bool:
+    """An unfinished run with a checkpoint to continue from."""
+    return status(out) in ("running", "interrupted") and (Path(out) / checkpoint.FILENAME).exists()
 
 
 def claim(out: Path, case: case_mod.Case, overwrite: bool = False):
@@ -87,7 +95,7 @@ def claim(out: Path, case: case_mod.Case, overwrite: bool = False):
             raise RunDirError(f"--out {out}: already holds a different case ({'; '.join(diff[:6])}"
                               f"{'; ...' if len(diff) > 6 else ''}); choose another directory or pass --overwrite")
         st = status(out)
-        if st in ("running", "interrupted") and (out / checkpoint.FILENAME).exists():
+        if resumable(out):
             raise RunDirError(f"--out {out}: holds an unfinished run of this case; continue it with "
                               f"`uprush run --resume {out}` or start again with --overwrite")
         if st == "completed":

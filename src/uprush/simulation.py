@@ -246,7 +246,8 @@ class Simulation:
         self.next_sample, self.next_snap, self.wall_s = d["next_sample"], d["next_snap"], d["wall_s"]
         if self.snapshots:
             self.snapshots.entries = [tuple(e) for e in d["snapshots"]]
-        self.rows = [list(r) for r in np.asarray(d["rows"]).tolist()]
+        count = self.header.index("droplets_out_of_band")  # the one integer column: write it as it was written
+        self.rows = [r[:count] + [int(r[count])] + r[count + 1:] for r in np.asarray(d["rows"]).tolist()]
         self.next_profile = d["next_profile"]
         self.profile_rows = [list(r) for r in np.asarray(d["profile_rows"]).tolist()]
         if self.checkpoint_every:

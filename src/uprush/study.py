@@ -281,7 +281,7 @@ def estimated_cost(c: case_mod.Case) -> float:
 
 
 def case_status(d: Path) -> str:
-    """'done', 'failed', 'running' (started, unfinished: resumable) or 'pending'."""
+    """'done', 'failed', 'running' (started, unfinished: resumed if it has a checkpoint) or 'pending'."""
     if (d / "error.json").exists():
         return "failed"
     st = rundir.status(d)

@@ -41,7 +41,7 @@ def run_case(case_toml: str, directory: str, threads: int, checkpoint_every: str
     numba.set_num_threads(max(1, min(threads, numba.config.NUMBA_NUM_THREADS)))
     every = checkpoint.Every.parse(checkpoint_every)
     try:
-        if (d / checkpoint.FILENAME).exists() and study_mod.case_status(d) == "running":
+        if rundir.resumable(d) and study_mod.case_status(d) == "running":
             sim = Simulation.resume(d, Model, checkpoint_every=every)
         else:
             d.mkdir(parents=True, exist_ok=True)

@@ -21,7 +21,8 @@ def demo(tmp_path_factory):
 @pytest.mark.xfail(strict=False, reason=(
     "known defect: the demo sits at the 15 % edge. Six realisations (paddle start 2.9/3.0/3.1 s, settling tau, "
     "the 0.5.1/0.5.2 SPS stepping, numba's cached velocity gradient) gave 0.2694, 0.2694, 0.2776, 0.2801, 0.2765, "
-    "0.2788: mean 0.2753 (-14.5 %), two outside; this version's run is 0.2694 (-16.4 %)"))
+    "0.2788: mean 0.2753 (-14.5 %), two outside; this version's run is 0.2694 (-16.4 %) on the machine of 0.5.6 "
+    "and 0.2767 (-14.1 %, 25 183 steps against 25 187) on the AMD EPYC of 0.5.7, the same physics"))
 def test_runup_matches_paper(demo):
     """R/D within 15 % of the paper's (3-D) 0.3221, the issue's tolerance.  Counted from the shoreline's own
     height when the paddle starts (1.4 cm up the beach, the MK bed-row creep: boundary) it is 0.24

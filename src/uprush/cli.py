@@ -45,9 +45,9 @@ def _errors():
         yield
     except typer.Exit:
         raise
-    except KeyboardInterrupt:  # a second Ctrl-C (or TERM) before the first one's checkpoint was written
-        _fail(130, "interrupted again before the checkpoint was written; the last checkpoint written, if any, "
-                   "is kept: `uprush run --resume DIR` continues from it")
+    except KeyboardInterrupt:  # a second Ctrl-C (or TERM) before the first one's checkpoint, or one before stepping
+        _fail(130, "stopped at once (a second interrupt, or one before the time stepping began); the last "
+                   "checkpoint written, if any, is kept: `uprush run --resume DIR` continues from it")
     except Exception as err:
         if _debug["on"]:
             raise

@@ -17,12 +17,12 @@ def _u_max_samples(tiny_case, interval):
 
 
 def test_a_coarse_sample_holds_the_largest_speed_of_the_steps_since_the_last(tiny_case):
-    """Sampled every 0.1 s (about 200 steps), each u_max equals the largest of a run sampled every 0.002 s
+    """Sampled every 0.08 s (about 160 steps), each u_max equals the largest of a run sampled every 0.002 s
     (about 4 steps) over the same interval, to the bit: the steps are the same (sampling does not touch the
     state) and both take the maximum over every step. Sampled instantaneously, the coarse run would hold one
-    step's speed in 200."""
+    step's speed in 160."""
     fine, steps_fine = _u_max_samples(tiny_case, 0.002)
-    coarse, steps_coarse = _u_max_samples(tiny_case, 0.1)
+    coarse, steps_coarse = _u_max_samples(tiny_case, 0.08)
     assert steps_fine == steps_coarse
     assert len(coarse) >= 6
     for (t0, _), (t1, u) in zip(coarse[:-1], coarse[1:]):

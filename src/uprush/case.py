@@ -406,7 +406,7 @@ def check(case: Case) -> list[str]:
         problems.append(f"output.sample_interval = {case.output.sample_interval:g}: the run-up gauge would sample the "
                         f"water's climb up the beach ({climb:.3g} s) fewer than five times and miss its maximum; "
                         f"allowed: <= {climb / 5.0:.3g} s")
-    t0 = profiles.time_origin(wave, SimpleNamespace(x_toe=xp + l1, x_piston=xp))  # the lab's t* = 0
+    t0 = profiles.time_origin(wave, _toe_and_piston(case, l1))  # the lab's t* = 0
     first = (wave.t_start - t0) / math.sqrt(D / g)  # t* of the paddle start
     last = (case.time.end_time - t0) / math.sqrt(D / g) if case.time.end_time is not None else math.inf
     for i, ts in enumerate(case.output.profile_t_star):
@@ -415,6 +415,13 @@ def check(case: Case) -> list[str]:
                             f"t* = {first:.3g}{f' and ends (time.end_time) at t* = {last:.3g}' if last < math.inf else ''}; "
                             f"allowed: {first:.3g} <= t* <= {last:.3g}")
     return problems
+
+
+def _toe_and_piston(case: Case, l1: float) -> SimpleNamespace:
+    """The x_toe and x_piston of the tank to be built, which ``profiles`` needs for the lab's time origin;
+    ``l1`` already rounded to whole spacings."""
+    xp = piston_x(case.particles.spacing, case.particles.h_factor * case.particles.spacing)
+    return SimpleNamespace(x_toe=xp + l1, x_piston=xp)
 
 
 def climb_time(height_ratio: float, D: float, beta_deg: float, g: float) -> float:
@@ -467,8 +474,7 @@ def resolve(case: Case) -> Resolved:
         tb = math.tan(math.radians(beta))
         end = wave.t_mid + (l1 + D / tb) / wave.celerity + 2.0 * climb_time(case.wave.height_ratio, D, beta, g) + 0.5
         if case.output.profile_t_star:  # run past the last requested profile
-            xp = piston_x(dx, case.particles.h_factor * dx)
-            at = SimpleNamespace(x_toe=xp + l1, x_piston=xp)
+            at = _toe_and_piston(case, l1)
             end = max(end, profiles.model_time(max(case.output.profile_t_star), wave, at, g) + 0.05)
     return Resolved(
         H=H, h=case.particles.h_factor * dx, c0=c0, u_ref=u_ref,

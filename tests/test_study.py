@@ -2,6 +2,7 @@
 study is killed, finished cases never recomputed, a report produced, batch job scripts as submitted."""
 
 import json
+import re
 import signal
 import subprocess
 import sys
@@ -233,10 +234,12 @@ def test_interrupted_study_keeps_finished_cases(tmp_path, one_by_one):
         assert proc.poll() is None and time.monotonic() < deadline
         time.sleep(0.05)
     proc.send_signal(signal.SIGINT)
-    proc.communicate(timeout=120)
+    first, _ = proc.communicate(timeout=120)
     done = {p: p.stat().st_mtime_ns for p in out.glob("cases/*/summary.json")
             if json.loads(p.read_text())["status"] == "completed"}
     assert done
+    left = re.search(r"interrupted: (\d+) of the 4 case\(s\) to run unfinished", first)
+    assert left and 1 <= int(left.group(1)) <= 4 - len(done) + 1, first  # a case may finish as the study stops
     proc = _run_study(path, out)
     log, _ = proc.communicate(timeout=600)
     assert proc.returncode == 0, log

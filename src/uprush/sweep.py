@@ -175,9 +175,9 @@ def run(out: Path, plan: study_mod.Plan, opts: ClusterOptions, checkpoint_every:
             if bar:
                 bar.close()
         except KeyboardInterrupt:
-            left = sum(study_mod.case_status(study_mod.case_dir(out, p)) != "done" for p in planned)
-            log(f"  interrupted: {left} case(s) unfinished; run the same command again to continue "
-                "(started cases resume from their checkpoints)")
+            left = sum(study_mod.case_status(study_mod.case_dir(out, p)) != "done" for p in todo)
+            log(f"  interrupted: {left} of the {len(todo)} case(s) to run unfinished; run the same command again "
+                "to continue (started cases resume from their checkpoints)")
             raise
         finally:
             cluster = client.cluster

@@ -396,8 +396,8 @@ def check(case: Case) -> list[str]:
                         "(physics.c0 or physics.c0_factor), or physics.diffusion_form = \"molteni-colagrossi\", "
                         "physics.density_filter = \"shepard\"")
     l1 = whole_spacings(case.tank.l1 if case.tank.l1 is not None else auto_l1(H, D, g), dx)
-    xp = piston_x(dx, case.particles.h_factor * dx)
-    x_end = xp + l1 + height / math.tan(math.radians(beta))
+    at = _toe_and_piston(case, l1)
+    x_end = at.x_toe + height / math.tan(math.radians(beta))
     for i, xg in enumerate(case.output.gauges):
         if not 0.0 < xg < x_end:
             problems.append(f"output.gauges[{i}] = {xg:g}: outside the tank; allowed: 0 < x < {x_end:.4g} m")
@@ -406,7 +406,7 @@ def check(case: Case) -> list[str]:
         problems.append(f"output.sample_interval = {case.output.sample_interval:g}: the run-up gauge would sample the "
                         f"water's climb up the beach ({climb:.3g} s) fewer than five times and miss its maximum; "
                         f"allowed: <= {climb / 5.0:.3g} s")
-    t0 = profiles.time_origin(wave, _toe_and_piston(case, l1))  # the lab's t* = 0
+    t0 = profiles.time_origin(wave, at)  # the lab's t* = 0
     first = (wave.t_start - t0) / math.sqrt(D / g)  # t* of the paddle start
     last = (case.time.end_time - t0) / math.sqrt(D / g) if case.time.end_time is not None else math.inf
     for i, ts in enumerate(case.output.profile_t_star):

@@ -43,9 +43,12 @@ def _table(out: Path) -> dict:
 
 
 def _run_study(path, out, *extra):
+    """The study in a subprocess that acts on SIGINT: a shell without job control starts its background
+    commands with SIGINT ignored (POSIX), and a CI run in the background would pass that on."""
     return subprocess.Popen(UPRUSH + ["study", str(path), "--out", str(out), "--no-progress", "--workers", "2",
                                       "--threads", "1", "--checkpoint-every", "0.1s", *extra],
-                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
 
 
 @pytest.fixture(scope="module")
@@ -238,9 +241,8 @@ def test_interrupted_study_keeps_finished_cases(tmp_path, one_by_one):
     done = {p: p.stat().st_mtime_ns for p in out.glob("cases/*/summary.json")
             if json.loads(p.read_text())["status"] == "completed"}
     assert done
-    if "interrupted:" in first:  # (once, in a fresh clone, the study ran on to its end: the tiny cases are quick)
-        left = re.search(r"interrupted: (\d+) of the 4 case\(s\) to run unfinished", first)
-        assert left and int(left.group(1)) <= 4 - len(done) + 1, first  # a case may finish as the study stops
+    left = re.search(r"interrupted: (\d+) of the 4 case\(s\) to run unfinished", first)
+    assert left and int(left.group(1)) <= 4 - len(done) + 1, first  # a case may finish as the study stops
     proc = _run_study(path, out)
     log, _ = proc.communicate(timeout=600)
     assert proc.returncode == 0, log

@@ -69,9 +69,10 @@ def status(out: Path) -> str | None:
     return None
 
 
-def resumable(out: Path) -> bool:
-    """An unfinished run with a checkpoint to continue from."""
-    return status(out) in ("running", "interrupted") and (Path(out) / checkpoint.FILENAME).exists()
+def resumable(out: Path, st: str | None = None) -> bool:
+    """An unfinished run with a checkpoint to continue from (``st``: its ``status``, if already read)."""
+    st = status(out) if st is None else st
+    return st in ("running", "interrupted") and (Path(out) / checkpoint.FILENAME).exists()
 
 
 def claim(out: Path, case: case_mod.Case, overwrite: bool = False):
@@ -95,7 +96,7 @@ def claim(out: Path, case: case_mod.Case, overwrite: bool = False):
             raise RunDirError(f"--out {out}: already holds a different case ({'; '.join(diff[:6])}"
                               f"{'; ...' if len(diff) > 6 else ''}); choose another directory or pass --overwrite")
         st = status(out)
-        if resumable(out):
+        if resumable(out, st):
             raise RunDirError(f"--out {out}: holds an unfinished run of this case; continue it with "
                               f"`uprush run --resume {out}` or start again with --overwrite")
         if st == "completed":

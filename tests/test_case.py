@@ -139,3 +139,16 @@ def test_profile_times_must_fall_inside_the_run():
     assert len(early) == 1 and early[0].startswith("output.profile_t_star[0]") and "allowed" in early[0]
     late = case.check(case.apply_overrides(c, ["output.profile_t_star=[30.0]", "time.end_time=4.0"]))
     assert len(late) == 1 and "time.end_time" in late[0]
+
+
+def test_a_run_that_ends_before_the_wave_arrives_is_flagged():
+    """The demo's default end time lies past the crest's arrival at the shoreline and has no caveat; an end time
+    before the arrival, or before the paddle starts (still-water), is named with the field and the arrival time."""
+    c = case.load("demo")
+    assert case.caveats(c, case.resolve(c)) == []
+    short = case.apply_overrides(c, ["time.end_time=5.0"])
+    (msg,) = case.caveats(short, case.resolve(short))
+    assert msg.startswith("time.end_time = 5 s") and "7.95 s" in msg
+    still = case.load("still-water")
+    (msg,) = case.caveats(still, case.resolve(still))
+    assert "no wave is made" in msg

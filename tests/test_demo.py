@@ -64,6 +64,19 @@ def test_wave_speed_maximum(demo):
     assert (g * (D + H)) ** 0.5 * H / (D + H) < s["u_max"] < (2 * g * s["runup_m"]) ** 0.5
 
 
+def test_runup_peaks_after_the_crest_reaches_the_shoreline(demo):
+    """The crest, at C = sqrt(g (D + H)) from Goring's t_mid, reaches the still-water shoreline at 7.95 s; the
+    water then climbs for about sqrt(2 R / g) / sin(beta) (0.43 s): R is reached within two climb times of the
+    arrival (measured 8.23 s).  The wave slows in the shallow water on the beach, so the arrival is a lower bound."""
+    _, s = demo
+    c, r = s["case"], s["resolved"]
+    from uprush import case
+
+    climb = case.climb_time(c["wave"]["height_ratio"], c["tank"]["depth"], c["tank"]["beach_angle_deg"], c["physics"]["g"])
+    assert r["wave_arrival"] < s["t_runup_s"] < r["wave_arrival"] + 2 * climb
+    assert s["caveats"] == []
+
+
 def test_outputs_written(demo):
     out, s = demo
     for key in ["R_over_D", "runup_m", "t_runup_s", "u_max", "omega_max", "breaking", "t_break_s", "n_fluid",

@@ -23,7 +23,8 @@ def settled(request):
     c = case.apply_overrides(case.load("still-water"), ["time.end_time=1.5"] + CONFIGS[request.param])
     model = Model(c)
     mass0 = model.mass * model.n_fluid
-    Simulation(model).run()
+    summary = Simulation(model).run()
+    assert summary["caveats"] and "no wave is made" in summary["caveats"][0]  # its R/D is not a run-up
     return model, mass0
 
 

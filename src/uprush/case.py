@@ -336,6 +336,7 @@ class Resolved:
     runup_law_R_over_D: float
     paddle_start: float
     paddle_duration: float
+    wave_arrival: float
     end_time: float
     settle_damping: float
 
@@ -467,22 +468,39 @@ def resolve(case: Case) -> Resolved:
     l1 = whole_spacings(l1, dx)
     height = case.tank.height if case.tank.height is not None else auto_height(H, D, beta, dx)
     wave = Goring(H, D, g, t_start=case.wave.settle_time)
+    arrival = wave_arrival(wave, l1, beta)
     if case.time.end_time is not None:
         end = case.time.end_time
-    else:
-        # crest leaves the paddle at t_mid, crosses l1 and the wet beach at C, climbs and falls back
-        tb = math.tan(math.radians(beta))
-        end = wave.t_mid + (l1 + D / tb) / wave.celerity + 2.0 * climb_time(case.wave.height_ratio, D, beta, g) + 0.5
+    else:  # the crest arrives, climbs and falls back
+        end = arrival + 2.0 * climb_time(case.wave.height_ratio, D, beta, g) + 0.5
         if case.output.profile_t_star:  # run past the last requested profile
             at = _toe_and_piston(case, l1)
             end = max(end, profiles.model_time(max(case.output.profile_t_star), wave, at, g) + 0.05)
     return Resolved(
         H=H, h=case.particles.h_factor * dx, c0=c0, u_ref=u_ref,
         mk_k=mk_k, wall_offset=offset, l1=l1, height=height,
-        runup_law_R_over_D=R_law, paddle_start=wave.t_start, paddle_duration=wave.duration, end_time=end,
+        runup_law_R_over_D=R_law, paddle_start=wave.t_start, paddle_duration=wave.duration, wave_arrival=arrival,
+        end_time=end,
         settle_damping=case.wave.settle_damping if case.wave.settle_damping is not None
         else seiche_damping_time(l1 + D / math.tan(math.radians(beta)), D, g),
     )
+
+
+def wave_arrival(wave: Goring, l1: float, beta_deg: float) -> float:
+    """When the crest reaches the still-water shoreline: it leaves the paddle at ``t_mid`` and crosses the
+    constant depth l1 and the wet beach D / tan(beta) at the celerity C = sqrt(g (D + H)) (Eq. 16)."""
+    return wave.t_mid + (l1 + wave.D / math.tan(math.radians(beta_deg))) / wave.celerity
+
+
+def caveats(case: Case, resolved: Resolved, end_time: float | None = None) -> list[str]:
+    """What a valid case will not measure: a run that ends (at ``end_time``, default the case's) before the
+    wave reaches the beach has no run-up (``still-water`` does this on purpose)."""
+    end, arrival = resolved.end_time if end_time is None else end_time, resolved.wave_arrival
+    if end >= arrival:
+        return []
+    why = (f"before the paddle starts (wave.settle_time = {case.wave.settle_time:g} s): no wave is made"
+           if end <= resolved.paddle_start else f"before the wave reaches the still-water shoreline (at {arrival:.3g} s)")
+    return [f"time.end_time = {end:g} s ends the run {why}; R/D measures the settling water, not a run-up"]
 
 
 def seiche_damping_time(length: float, D: float, g: float) -> float:

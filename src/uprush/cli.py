@@ -71,7 +71,9 @@ def _errors():
 
 def _load(case: str, settings: list[str]):
     c = case_mod.apply_overrides(case_mod.load(case), settings or [])
-    case_mod.resolve(c)  # every cross-field problem, before any work
+    resolved = case_mod.resolve(c)  # every cross-field problem, before any work
+    for w in case_mod.caveats(c, resolved):
+        typer.echo(f"uprush: warning: {w}")
     return c
 
 

@@ -28,6 +28,7 @@ from typing import Callable
 import numpy as np
 
 from . import __version__, checkpoint, diagnostics, droplets, output, profiles
+from . import case as case_mod
 from . import params as P
 from .breaking import BreakingDetector
 from .figures import paddle_figure
@@ -259,8 +260,6 @@ class Simulation:
 
         ``model_factory(case)`` builds the model (``Model``); its state is then replaced by the checkpoint's.
         """
-        from . import case as case_mod
-
         path = Path(out_dir) / checkpoint.FILENAME
         c = case_mod.stored_from_toml(checkpoint.read_case_toml(path))  # an older uprush's checkpoint as it was meant
         model = model_factory(c)
@@ -443,6 +442,7 @@ class Simulation:
             "particle_steps_per_s": (m.n_fluid + m.n_wall) * m.steps / self.wall_s if self.wall_s else 0.0,
             "wall_s_per_sim_s": self.wall_s / max(m.t, 1e-300),
             "runup_law_R_over_D": m.resolved.runup_law_R_over_D,
+            "caveats": case_mod.caveats(self.case, m.resolved, end_time=m.t) if status == "completed" else [],
             "resolved": m.resolved.as_dict(),
             "tank": {"l1": m.tank.l1, "l2": m.tank.l2, "width": m.tank.width if m.dim == 3 else None,
                      "height": m.tank.height, "x_toe": m.tank.x_toe, "x_shore": m.tank.x_shore,

@@ -173,7 +173,9 @@ def convergence(s: _Study, out: Path, vfolder) -> str:
     if len(rows) >= 2:
         change = abs(_rel(rows[-2]["R_over_D"], rows[-1]["R_over_D"]))
         change_rest = abs(_rel(rows[-2]["R_over_D_rest"], rows[-1]["R_over_D_rest"]) or float("nan"))
-        md += ["", f"R/D changes by **{change:.2f} %** ({change_rest:.2f} % from rest) between the two finest levels "
+        which = ("the two finest levels" if len(rows) == len(s.rows) else
+                 f"the two finest levels run ({len(rows)} of the study's {len(s.rows)})")
+        md += ["", f"R/D changes by **{change:.2f} %** ({change_rest:.2f} % from rest) between {which} "
                f"(Δ = {rows[-2]['spacing_m']:g} and {rows[-1]['spacing_m']:g} m; acceptance < 3 %). Wall time is this "
                "run's machine, the paper's a Tesla M2075 GPU; particle counts include wall particles.", "", REST_NOTE, "",
                BODY_NOTE]

@@ -31,11 +31,11 @@ validate: setup      ## the slow tests, the 2-D versions of the four studies and
 	-$(BIN)/uprush study parameter --dim 2 --out runs/validate/parameter-2d --no-progress
 	$(BIN)/uprush report runs/validate
 
-# the 3-D runs of the example report: Table 1's two coarsest levels and the Fig. 5 breaker at Delta = 0.03 m,
-# one case at a time on every core (1 h 47 min of runs on 2 cores: 3222 + 1521 s in 0.5.9, 1683 s in 0.5.8); the report then covers 2-D and 3-D
-validate-3d: setup   ## 3-D Table 1 (dx 0.03, 0.025 m) and the H/D 0.65 breaker into runs/validate, then the report
+# the 3-D runs of the example report: Table 1's two coarsest levels, Table 2's H/D 0.3 and the Fig. 5 breaker (beta 20, Delta 0.03 m),
+# one case at a time on every core (2 h 7 min of runs on 2 cores: 3222 + 1521 + 1194 s in 0.5.9, 1683 s in 0.5.8); the report then covers 2-D and 3-D
+validate-3d: setup   ## 3-D Table 1 (dx 0.03, 0.025 m), H/D 0.3 and 0.65 on 20 deg into runs/validate, then the report
 	-$(BIN)/uprush study convergence --dim 3 --only dx0.03 --only dx0.025 --out runs/validate/convergence-3d \
 		--workers 1 --threads $(CORES) --no-progress
-	-$(BIN)/uprush study parameter --dim 3 --only HD0.65_beta20_D0.4 --set particles.spacing=0.03 \
+	-$(BIN)/uprush study parameter --dim 3 --only HD0.3_beta20_D0.4 --only HD0.65_beta20_D0.4 --set particles.spacing=0.03 \
 		--out runs/validate/parameter-3d --workers 1 --threads $(CORES) --no-progress
 	$(BIN)/uprush report runs/validate

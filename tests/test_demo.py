@@ -5,6 +5,7 @@ import json
 import pytest
 from typer.testing import CliRunner
 
+from uprush import case
 from uprush.cli import app
 
 PAPER_R_OVER_D = 0.3221  # Table 2: H/D = 0.1, beta = 20 deg, D = 0.4 m
@@ -70,8 +71,6 @@ def test_runup_peaks_after_the_crest_reaches_the_shoreline(demo):
     arrival (measured 8.23 s).  The wave slows in the shallow water on the beach, so the arrival is a lower bound."""
     _, s = demo
     c, r = s["case"], s["resolved"]
-    from uprush import case
-
     climb = case.climb_time(c["wave"]["height_ratio"], c["tank"]["depth"], c["tank"]["beach_angle_deg"], c["physics"]["g"])
     assert r["wave_arrival"] < s["t_runup_s"] < r["wave_arrival"] + 2 * climb
     assert s["caveats"] == []

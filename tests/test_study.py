@@ -242,7 +242,7 @@ def test_interrupted_study_keeps_finished_cases(tmp_path, one_by_one):
             if json.loads(p.read_text())["status"] == "completed"}
     assert done
     left = re.search(r"interrupted: (\d+) of the 4 case\(s\) to run unfinished", first)
-    assert left and int(left.group(1)) <= 4 - len(done) + 1, first  # a case may finish as the study stops
+    assert left and 1 <= int(left.group(1)) <= 4 - len(done) + 1, first  # a case may finish as the study stops
     proc = _run_study(path, out)
     log, _ = proc.communicate(timeout=600)
     assert proc.returncode == 0, log

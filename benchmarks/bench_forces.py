@@ -8,7 +8,8 @@ steps (compilation), then time a fixed number of predictor-corrector steps (two
 force evaluations each).  Particle-steps count fluid + wall particles, as the
 PySPH peer figures do.  Pair interactions count fluid-fluid and fluid-wall pairs
 within 2h per force evaluation (Adami walls: also the wall-fluid pairs of the wall
-pressure pass).  Also prints wall-clock seconds per simulated
+pressure pass); a fluid-fluid pair counts for each of its two particles, though the rate
+loop evaluates it once and adds to both (``pair_sums``).  Also prints wall-clock seconds per simulated
 second and peak memory (RSS) per particle, and the time per step of the two run-up gauges a
 run updates after every step (``runup``: the paper's and the body-of-water gauge; timed
 separately, on the settled tank, where the body gauge's first candidate is in the body).

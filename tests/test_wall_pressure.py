@@ -140,8 +140,9 @@ def test_spray_leaving_an_adami_wall_stays_in_the_density_band():
             wall_pressure.extrapolate(wall, np.zeros_like(wall), pos, rho, p, np.ones(nw, dtype=np.int32),
                                       np.zeros((nw, 1), dtype=np.int32), prm, prw, wrho)
             rates(pos, vel, rho, p / rho**2, np.zeros((1, 6)), np.zeros(1, dtype=np.int32),
-                  np.zeros((1, 1), dtype=np.int32), wall, np.zeros_like(wall), prw, wrho,
-                  np.array([nw], dtype=np.int32), np.arange(nw, dtype=np.int32)[None, :], prm, drho, acc, nnb)
+                  np.zeros((1, 1), dtype=np.int32), np.zeros(1, dtype=np.int32), wall, np.zeros_like(wall), prw, wrho,
+                  np.array([nw], dtype=np.int32), np.arange(nw, dtype=np.int32)[None, :], prm, np.empty((1, 1, 5)),
+                  drho, acc, nnb)
             rho, pos = rho + dt * drho, pos + dt * vel
         assert (rho[0] > 0.8 * RHO0) == survives, rho[0] / RHO0
 
@@ -184,8 +185,9 @@ def test_wall_friction_opposes_sliding_relative_to_the_wall():
         dt, pushed = 1e-5, 0.0
         for _ in range(int(8 * ds / 0.5 / dt)):
             rates(pos, vel, rho, np.zeros(1), np.zeros((1, 6)), np.zeros(1, dtype=np.int32),
-                  np.zeros((1, 1), dtype=np.int32), wall, wvel, np.zeros(nw), np.full(nw, RHO0),
-                  np.array([nw], dtype=np.int32), np.arange(nw, dtype=np.int32)[None, :], prm, drho, acc, nnb)
+                  np.zeros((1, 1), dtype=np.int32), np.zeros(1, dtype=np.int32), wall, wvel, np.zeros(nw),
+                  np.full(nw, RHO0), np.array([nw], dtype=np.int32), np.arange(nw, dtype=np.int32)[None, :], prm,
+                  np.empty((1, 1, 5)), drho, acc, nnb)
             pushed = max(pushed, acc[0, 0] * np.sign(vel[0, 0] - wall_u))
             vel[0, 0] += dt * acc[0, 0]
             pos[0, 0] += dt * vel[0, 0]

@@ -5,8 +5,9 @@ the last evaluation and the cell tables), the simulation's workflow state
 (``Simulation.state``: run-up gauge, maxima, breaking, sample times, time series,
 snapshot index) and the case as TOML.  Every array is stored bit for bit, so a run
 resumed from a checkpoint takes exactly the steps the uninterrupted run takes
-(with the same numba thread count; the force loops gather per particle, so in
-practice the thread count does not change the result either).
+with the same numba thread count (the rate loop adds each fluid pair to both particles
+from one buffer per thread, ``pair_sums``, so another thread count changes the sums in
+the last bits).
 
 The file is written under a temporary name and renamed: a crash while writing
 leaves the previous checkpoint intact.

@@ -18,7 +18,7 @@ import functools
 
 import numba as nb
 
-from . import boundary, density_diffusion, viscosity, wall_pressure
+from . import boundary, density_diffusion, pair_sums, viscosity, wall_pressure
 from . import params as P
 from .kernels import wendland_f
 
@@ -52,7 +52,9 @@ def build_rates(model: str, diffusion: str | None, walls: str = "monaghan-kajtar
 
     The returned function fills ``drho``, ``acc`` (gravity included) and ``nnb``
     (fluid neighbours within 2h) for the fluid particles, given the fluid and wall
-    arrays and the fluid-fluid and fluid-wall Verlet lists (``neighbours.neighbour_list``);
+    arrays, the fluid-fluid Verlet list with its half starts (``neighbours.half_start``: each
+    fluid pair is evaluated once, ``pair_sums``, into the per-chunk buffer ``buf``) and the
+    fluid-wall list (``neighbours.neighbour_list``);
     ``pr`` is p/rho^2 of the fluid, ``wpr`` and ``wrho`` p/rho^2 and rho of the wall particles (read by the
     Adami wall only: its pressure force, continuity and density-diffusion terms).
     """
@@ -63,72 +65,90 @@ def build_rates(model: str, diffusion: str | None, walls: str = "monaghan-kajtar
     wall_force, wall_continuity = WALLS[walls]
 
     @nb.njit(parallel=True, fastmath=True)
-    def rates(pos, vel, rho, pr, tau, ncount, nidx, wpos, wvel, wpr, wrho, wcount, widx, prm, drho, acc, nnb):
+    def rates(pos, vel, rho, pr, tau, ncount, nidx, nhalf, wpos, wvel, wpr, wrho, wcount, widx, prm, buf, drho, acc, nnb):
         h = prm[P.H]
         alpha = prm[P.ALPHA]
         m = prm[P.MASS]
         mw = prm[P.WALL_MASS]
-        gz = prm[P.GZ]
         r2max = 4.0 * h * h
-        for i in nb.prange(pos.shape[0]):
-            xi = pos[i, 0]
-            yi = pos[i, 1]
-            zi = pos[i, 2]
-            vxi = vel[i, 0]
-            vyi = vel[i, 1]
-            vzi = vel[i, 2]
-            rhoi = rho[i]
-            pri = pr[i]
-            dr = 0.0
-            ax = 0.0
-            ay = 0.0
-            az = gz
-            n = 0
-            for q in range(ncount[i]):
-                j = nidx[i, q]
-                dx = xi - pos[j, 0]
-                dy = yi - pos[j, 1]
-                dz = zi - pos[j, 2]
-                r2 = dx * dx + dy * dy + dz * dz
-                if r2 >= r2max:
-                    continue
-                r = r2**0.5
-                F = wendland_f(r, h, alpha)
-                dvx = vxi - vel[j, 0]
-                dvy = vyi - vel[j, 1]
-                dvz = vzi - vel[j, 2]
-                rhoj = rho[j]
-                dr += m * F * (dvx * dx + dvy * dy + dvz * dz) + diff(r2, dz, F, rhoi, rhoj, m, prm)
-                sp = -m * (pri + pr[j]) * F
-                vx, vy, vz = visc(i, j, dx, dy, dz, r2, F, dvx, dvy, dvz, rhoi, rhoj, m, tau, prm)
-                ax += sp * dx + vx
-                ay += sp * dy + vy
-                az += sp * dz + vz
-                n += 1
-            for q in range(wcount[i]):
-                k = widx[i, q]
-                dx = xi - wpos[k, 0]
-                dy = yi - wpos[k, 1]
-                dz = zi - wpos[k, 2]
-                r2 = dx * dx + dy * dy + dz * dz
-                if r2 >= r2max:
-                    continue
-                r = r2**0.5
-                F = wendland_f(r, h, alpha)
-                dvx = vxi - wvel[k, 0]
-                dvy = vyi - wvel[k, 1]
-                dvz = vzi - wvel[k, 2]
-                dr += wall_continuity(F, dvx * dx + dvy * dy + dvz * dz, prm)
-                dr += wall_diff(r2, dz, F, rhoi, wrho[k], mw, prm)
-                fx, fy, fz = wall_force(dx, dy, dz, r2, r, F, pri, wpr[k], prm)
-                vx, vy, vz = wall_visc(i, k, dx, dy, dz, r2, F, dvx, dvy, dvz, rhoi, rhoi, mw, tau, prm)
-                ax += fx + vx
-                ay += fy + vy
-                az += fz + vz
-            drho[i] = dr
-            acc[i, 0] = ax
-            acc[i, 1] = ay
-            acc[i, 2] = az
-            nnb[i] = n
+        n = pos.shape[0]
+        nchunks = buf.shape[0]
+        for c in nb.prange(nchunks):
+            pair_sums.clear(buf, c, 5)
+            b = buf[c]
+            for i in range(pair_sums.first_row(c, nchunks, n), pair_sums.first_row(c + 1, nchunks, n)):
+                xi = pos[i, 0]
+                yi = pos[i, 1]
+                zi = pos[i, 2]
+                vxi = vel[i, 0]
+                vyi = vel[i, 1]
+                vzi = vel[i, 2]
+                rhoi = rho[i]
+                pri = pr[i]
+                dr = 0.0
+                ax = 0.0
+                ay = 0.0
+                az = 0.0
+                count = 0.0
+                for q in range(nhalf[i], ncount[i]):  # the pairs j > i: each term of i, then the same pair seen from j
+                    j = nidx[i, q]
+                    dx = xi - pos[j, 0]
+                    dy = yi - pos[j, 1]
+                    dz = zi - pos[j, 2]
+                    r2 = dx * dx + dy * dy + dz * dz
+                    if r2 >= r2max:
+                        continue
+                    r = r2**0.5
+                    F = wendland_f(r, h, alpha)
+                    dvx = vxi - vel[j, 0]
+                    dvy = vyi - vel[j, 1]
+                    dvz = vzi - vel[j, 2]
+                    rhoj = rho[j]
+                    vr = dvx * dx + dvy * dy + dvz * dz
+                    sp = -m * (pri + pr[j]) * F
+                    dr += m * F * vr + diff(r2, dz, F, rhoi, rhoj, m, prm)
+                    vx, vy, vz = visc(i, j, dx, dy, dz, r2, F, dvx, dvy, dvz, rhoi, rhoj, m, tau, prm)
+                    ax += sp * dx + vx
+                    ay += sp * dy + vy
+                    az += sp * dz + vz
+                    count += 1.0
+                    b[j, 0] += m * F * vr + diff(r2, -dz, F, rhoj, rhoi, m, prm)
+                    vx, vy, vz = visc(j, i, -dx, -dy, -dz, r2, F, -dvx, -dvy, -dvz, rhoj, rhoi, m, tau, prm)
+                    b[j, 1] += vx - sp * dx
+                    b[j, 2] += vy - sp * dy
+                    b[j, 3] += vz - sp * dz
+                    b[j, 4] += 1.0
+                for q in range(wcount[i]):
+                    k = widx[i, q]
+                    dx = xi - wpos[k, 0]
+                    dy = yi - wpos[k, 1]
+                    dz = zi - wpos[k, 2]
+                    r2 = dx * dx + dy * dy + dz * dz
+                    if r2 >= r2max:
+                        continue
+                    r = r2**0.5
+                    F = wendland_f(r, h, alpha)
+                    dvx = vxi - wvel[k, 0]
+                    dvy = vyi - wvel[k, 1]
+                    dvz = vzi - wvel[k, 2]
+                    dr += wall_continuity(F, dvx * dx + dvy * dy + dvz * dz, prm)
+                    dr += wall_diff(r2, dz, F, rhoi, wrho[k], mw, prm)
+                    fx, fy, fz = wall_force(dx, dy, dz, r2, r, F, pri, wpr[k], prm)
+                    vx, vy, vz = wall_visc(i, k, dx, dy, dz, r2, F, dvx, dvy, dvz, rhoi, rhoi, mw, tau, prm)
+                    ax += fx + vx
+                    ay += fy + vy
+                    az += fz + vz
+                b[i, 0] += dr
+                b[i, 1] += ax
+                b[i, 2] += ay
+                b[i, 3] += az
+                b[i, 4] += count
+        gz = prm[P.GZ]
+        for i in nb.prange(n):
+            drho[i] = pair_sums.total(buf, i, 0)
+            acc[i, 0] = pair_sums.total(buf, i, 1)
+            acc[i, 1] = pair_sums.total(buf, i, 2)
+            acc[i, 2] = gz + pair_sums.total(buf, i, 3)
+            nnb[i] = int(pair_sums.total(buf, i, 4))
 
     return rates

@@ -29,13 +29,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import eos, wall_pressure
+from . import eos, pair_sums, wall_pressure
 from . import params as P
 from .case import Case, resolve
 from .density_filter import shepard_density
 from .forces import build_rates
 from .kernels import wendland_alpha
-from .neighbours import CellGrid, bin_particles, max_norm, neighbour_list
+from .neighbours import CellGrid, bin_particles, half_start, max_norm, neighbour_list
 from .tank import build_tank
 from .velocity_gradient import velocity_gradient
 from .viscosity import sps_stress
@@ -114,6 +114,7 @@ class Model:
         self.steps = 0
         self.rebuilds = 0  # Verlet-list builds (diagnostic; not part of the state)
         self.nlist = self.wlist = self.flist = (None, None)
+        self.pairbuf = None  # per-thread sums of the symmetric pair loops (pair_sums)
         self._rebuild()
         self.evaluate(self.pos, self.vel, self.rho, self.t)
 
@@ -203,6 +204,8 @@ class Model:
             setattr(self, name, getattr(self, name)[worder])
         args = (self.grid, self.list_radius)
         self.nlist = neighbour_list(self.pos_built, self.pos_built, self.cstart, *args, True, self.nlist[1])
+        self.nhalf = np.empty(len(self.pos_built), dtype=np.int32)
+        half_start(*self.nlist, self.nhalf)
         self.wlist = neighbour_list(self.pos_built, self.wpos_built, self.wstart, *args, False, self.wlist[1])
         if self.adami:  # wall-to-fluid pairs, for the wall pressure
             self.flist = neighbour_list(self.wpos_built, self.pos_built, self.cstart, *args, False, self.flist[1])
@@ -237,9 +240,10 @@ class Model:
         p = self.pressure(rho)
         if self.adami:
             wall_pressure.extrapolate(self.wpos, self.wacc, pos, rho, p, *self.flist, self.prm, self.wpr, self.wrho)
+        self.pairbuf = pair_sums.workspace(self.pairbuf, self.n_fluid)
         self._rates(
-            pos, vel, rho, p / (rho * rho), self.tau, *self.nlist, self.wpos, self.wvel, self.wpr, self.wrho, *self.wlist,
-            self.prm, self.drho, self.acc, self.nnb,
+            pos, vel, rho, p / (rho * rho), self.tau, *self.nlist, self.nhalf, self.wpos, self.wvel, self.wpr, self.wrho,
+            *self.wlist, self.prm, self.pairbuf, self.drho, self.acc, self.nnb,
         )
 
     def stable_dt(self) -> float:

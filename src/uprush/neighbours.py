@@ -173,6 +173,20 @@ def neighbour_list(qpos, tpos, tstart, grid: CellGrid, radius, same, idx=None):
 
 
 @nb.njit(cache=True, parallel=True)
+def half_start(count, idx, out):
+    """First entry of each row of a particle's own Verlet list (``same``) with target j > i.
+
+    Rows hold their targets in increasing slot order, so ``idx[i, out[i]:count[i]]`` are the
+    pairs (i, j > i): each pair once, which the symmetric loops (``pair_sums``) walk.
+    """
+    for i in nb.prange(count.shape[0]):
+        q = 0
+        while q < count[i] and idx[i, q] < i:
+            q += 1
+        out[i] = q
+
+
+@nb.njit(cache=True, parallel=True)
 def max_norm(v, ref):
     """max_i |v_i - ref_i| over (n, 3) arrays; ``ref`` of one row is subtracted from every row.
 

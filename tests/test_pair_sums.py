@@ -1,0 +1,77 @@
+"""The symmetric rate loop (each pair once, added to both particles) gives the sums of Eqs. 14 and 15 as a dense
+evaluation over all pairs does, for any number of chunks (threads), to round-off."""
+
+import numpy as np
+import pytest
+
+from uprush import params as P
+from uprush.density_diffusion import tait_root_minus_one
+from uprush.forces import build_rates
+from uprush.kernels import wendland_alpha
+from uprush.neighbours import CellGrid, bin_particles, half_start, neighbour_list
+
+DX, H = 0.02, 0.026
+M, NU, GZ = 1000.0 * DX**3, 1e-3, -9.81
+C0, DELTA = 20.0, 0.1
+B = 1000.0 * C0**2 / 7.0
+
+
+def _cloud(dim):
+    """A jittered lattice with a smooth velocity field, densities near rho0, p/rho^2 and a random SPS stress."""
+    rng = np.random.default_rng(3)
+    n = 12
+    axes = [np.arange(n) * DX, [0.0] if dim == 2 else np.arange(6) * DX, np.arange(n) * DX]
+    pos = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
+    pos += 0.2 * DX * rng.uniform(-1, 1, pos.shape) * ([1, 0, 1] if dim == 2 else 1)
+    grid = CellGrid.covering(pos.min(axis=0), pos.max(axis=0), 1.15 * H, dim)
+    _, order, start = bin_particles(pos, grid)
+    pos = pos[order]
+    count, idx = neighbour_list(pos, pos, start, grid, 2.3 * H, True)
+    half = np.empty(len(pos), dtype=np.int32)
+    half_start(count, idx, half)
+    vel = np.sin(7.0 * pos + 1.0) * [0.3, 0.2 if dim == 3 else 0.0, 0.1]
+    rho = 1000.0 * (1.0 + 0.01 * rng.standard_normal(len(pos)))
+    pr = 1e4 * rng.uniform(0.5, 1.5, len(pos)) / rho**2
+    tau = 1e-6 * rng.standard_normal((len(pos), 6))
+    prm = P.pack(h=H, alpha=wendland_alpha(dim, H), mass=M, wall_mass=M, nu=NU, gz=GZ, c0=C0, rho0=1000.0,
+                 delta=DELTA, tait_b=B)
+    return pos, vel, rho, pr, tau, (count, idx, half), prm
+
+
+def _pairs(pos, prm):
+    """r_ij = r_i - r_j, r_ij^2 and F (grad_i W_ij = F r_ij) of every pair closer than 2h (F = 0 elsewhere)."""
+    r = pos[:, None, :] - pos[None, :, :]
+    r2 = (r * r).sum(axis=-1)
+    q = np.sqrt(r2) / H
+    F = np.where((q < 2.0) & (r2 > 0), -5.0 * prm[P.ALPHA] * (1.0 - 0.5 * np.minimum(q, 2.0)) ** 3 / H**2, 0.0)
+    return r, r2, F
+
+
+@pytest.mark.parametrize("diffusion", [None, "fourtakas"])
+@pytest.mark.parametrize("chunks", [1, 2, 3])
+@pytest.mark.parametrize("dim", [2, 3])
+def test_rates_equal_the_dense_sums(dim, chunks, diffusion):
+    """Continuity (Eq. 14, with or without the Fourtakas density diffusion) and momentum (Eq. 15: pressure, laminar
+    viscosity and the SPS stress divergence)."""
+    pos, vel, rho, pr, tau, (count, idx, half), prm = _cloud(dim)
+    n = len(pos)
+    drho, acc, nnb = np.zeros(n), np.zeros((n, 3)), np.zeros(n, dtype=np.int64)
+    no_walls = (np.zeros(n, dtype=np.int32), np.zeros((n, 1), dtype=np.int32))
+    build_rates("sps", diffusion)(pos, vel, rho, pr, tau, count, idx, half, np.zeros((1, 3)), np.zeros((1, 3)),
+                             np.zeros(1), np.zeros(1), *no_walls, prm, np.empty((chunks, n, 5)), drho, acc, nnb)
+
+    r, r2, F = _pairs(pos, prm)
+    v = vel[:, None, :] - vel[None, :, :]
+    T = tau[:, [0, 3, 4, 3, 1, 5, 4, 5, 2]].reshape(n, 3, 3)
+    lam = M * 4.0 * NU / (rho[:, None] + rho[None, :]) * F * r2 / (r2 + 0.01 * H * H)
+    want_acc = (-M * ((pr[:, None] + pr[None, :]) * F)[..., None] * r).sum(axis=1) + (lam[..., None] * v).sum(axis=1)
+    want_acc += M * np.einsum("ij,ijab,ijb->ia", F, T[:, None] + T[None, :], r)
+    want_acc[:, 2] += GZ
+    want_drho = M * (F * (v * r).sum(axis=-1)).sum(axis=1)
+    if diffusion:  # delta h c0 sum_j V_j 2 [rho_ij - rho^H_ij] F r_ij^2 / (r_ij^2 + eta^2), rho^H from the Tait series
+        dyn = rho[:, None] - rho[None, :] + 1000.0 * tait_root_minus_one(-1000.0 * GZ * r[..., 2] / B)
+        want_drho += DELTA * H * C0 * ((M / rho)[None, :] * 2.0 * dyn * F * r2 / (r2 + 0.01 * H * H)).sum(axis=1)
+
+    assert np.array_equal(nnb, (F != 0).sum(axis=1))
+    np.testing.assert_allclose(drho, want_drho, rtol=0, atol=1e-12 * np.abs(want_drho).max())
+    np.testing.assert_allclose(acc, want_acc, rtol=0, atol=1e-12 * np.abs(want_acc).max())

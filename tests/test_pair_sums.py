@@ -4,6 +4,7 @@ evaluation over all pairs does, for any number of chunks (threads), to round-off
 import numpy as np
 import pytest
 
+from uprush import pair_sums
 from uprush import params as P
 from uprush.density_diffusion import tait_root_minus_one
 from uprush.forces import build_rates
@@ -47,18 +48,40 @@ def _pairs(pos, prm):
     return r, r2, F
 
 
-@pytest.mark.parametrize("diffusion", [None, "fourtakas"])
-@pytest.mark.parametrize("chunks", [1, 2, 3])
-@pytest.mark.parametrize("dim", [2, 3])
-def test_rates_equal_the_dense_sums(dim, chunks, diffusion):
-    """Continuity (Eq. 14, with or without the Fourtakas density diffusion) and momentum (Eq. 15: pressure, laminar
-    viscosity and the SPS stress divergence)."""
-    pos, vel, rho, pr, tau, (count, idx, half), prm = _cloud(dim)
+@pytest.fixture(scope="module")
+def rates_of():
+    """The SPS rate loop with and without density diffusion, compiled with blocks of 16 particles (``BLOCK`` is
+    read when the loop compiles, on its first call: made here on the test cloud)."""
+    loops = {}
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(pair_sums, "BLOCK", 16)
+        for diffusion in (None, "fourtakas"):
+            loops[diffusion] = build_rates.__wrapped__("sps", diffusion)
+            _rates(loops[diffusion], _cloud(3), 1)
+    return loops
+
+
+def _rates(rates, cloud, chunks):
+    """drho, acc and nnb of the cloud, without walls, from ``chunks`` chunks."""
+    pos, vel, rho, pr, tau, (count, idx, half), prm = cloud
     n = len(pos)
     drho, acc, nnb = np.zeros(n), np.zeros((n, 3)), np.zeros(n, dtype=np.int64)
     no_walls = (np.zeros(n, dtype=np.int32), np.zeros((n, 1), dtype=np.int32))
-    build_rates("sps", diffusion)(pos, vel, rho, pr, tau, count, idx, half, np.zeros((1, 3)), np.zeros((1, 3)),
-                             np.zeros(1), np.zeros(1), *no_walls, prm, np.empty((chunks, n, 5)), drho, acc, nnb)
+    rates(pos, vel, rho, pr, tau, count, idx, half, np.zeros((1, 3)), np.zeros((1, 3)), np.zeros(1), np.zeros(1),
+          *no_walls, prm, np.empty((chunks, n, 5)), drho, acc, nnb)
+    return drho, acc, nnb
+
+
+@pytest.mark.parametrize("diffusion", [None, "fourtakas"])
+@pytest.mark.parametrize("chunks", [1, 2, 3])
+@pytest.mark.parametrize("dim", [2, 3])
+def test_rates_equal_the_dense_sums(dim, chunks, diffusion, rates_of):
+    """Continuity (Eq. 14, with or without the Fourtakas density diffusion) and momentum (Eq. 15: pressure, laminar
+    viscosity and the SPS stress divergence).  Blocks of 16 particles, so that every chunk holds several."""
+    cloud = _cloud(dim)
+    drho, acc, nnb = _rates(rates_of[diffusion], cloud, chunks)
+    pos, vel, rho, pr, tau, _, prm = cloud
+    n = len(pos)
 
     r, r2, F = _pairs(pos, prm)
     v = vel[:, None, :] - vel[None, :, :]

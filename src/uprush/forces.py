@@ -76,73 +76,74 @@ def build_rates(model: str, diffusion: str | None, walls: str = "monaghan-kajtar
         for c in nb.prange(nchunks):
             pair_sums.clear(buf, c, 5)
             b = buf[c]
-            for i in range(pair_sums.first_row(c, nchunks, n), pair_sums.first_row(c + 1, nchunks, n)):
-                xi = pos[i, 0]
-                yi = pos[i, 1]
-                zi = pos[i, 2]
-                vxi = vel[i, 0]
-                vyi = vel[i, 1]
-                vzi = vel[i, 2]
-                rhoi = rho[i]
-                pri = pr[i]
-                dr = 0.0
-                ax = 0.0
-                ay = 0.0
-                az = 0.0
-                count = 0.0
-                for q in range(nhalf[i], ncount[i]):  # the pairs j > i: each term of i, then the same pair seen from j
-                    j = nidx[i, q]
-                    dx = xi - pos[j, 0]
-                    dy = yi - pos[j, 1]
-                    dz = zi - pos[j, 2]
-                    r2 = dx * dx + dy * dy + dz * dz
-                    if r2 >= r2max:
-                        continue
-                    r = r2**0.5
-                    F = wendland_f(r, h, alpha)
-                    dvx = vxi - vel[j, 0]
-                    dvy = vyi - vel[j, 1]
-                    dvz = vzi - vel[j, 2]
-                    rhoj = rho[j]
-                    vr = dvx * dx + dvy * dy + dvz * dz
-                    sp = -m * (pri + pr[j]) * F
-                    dr += m * F * vr + diff(r2, dz, F, rhoi, rhoj, m, prm)
-                    vx, vy, vz = visc(i, j, dx, dy, dz, r2, F, dvx, dvy, dvz, rhoi, rhoj, m, tau, prm)
-                    ax += sp * dx + vx
-                    ay += sp * dy + vy
-                    az += sp * dz + vz
-                    count += 1.0
-                    b[j, 0] += m * F * vr + diff(r2, -dz, F, rhoj, rhoi, m, prm)
-                    vx, vy, vz = visc(j, i, -dx, -dy, -dz, r2, F, -dvx, -dvy, -dvz, rhoj, rhoi, m, tau, prm)
-                    b[j, 1] += vx - sp * dx
-                    b[j, 2] += vy - sp * dy
-                    b[j, 3] += vz - sp * dz
-                    b[j, 4] += 1.0
-                for q in range(wcount[i]):
-                    k = widx[i, q]
-                    dx = xi - wpos[k, 0]
-                    dy = yi - wpos[k, 1]
-                    dz = zi - wpos[k, 2]
-                    r2 = dx * dx + dy * dy + dz * dz
-                    if r2 >= r2max:
-                        continue
-                    r = r2**0.5
-                    F = wendland_f(r, h, alpha)
-                    dvx = vxi - wvel[k, 0]
-                    dvy = vyi - wvel[k, 1]
-                    dvz = vzi - wvel[k, 2]
-                    dr += wall_continuity(F, dvx * dx + dvy * dy + dvz * dz, prm)
-                    dr += wall_diff(r2, dz, F, rhoi, wrho[k], mw, prm)
-                    fx, fy, fz = wall_force(dx, dy, dz, r2, r, F, pri, wpr[k], prm)
-                    vx, vy, vz = wall_visc(i, k, dx, dy, dz, r2, F, dvx, dvy, dvz, rhoi, rhoi, mw, tau, prm)
-                    ax += fx + vx
-                    ay += fy + vy
-                    az += fz + vz
-                b[i, 0] += dr
-                b[i, 1] += ax
-                b[i, 2] += ay
-                b[i, 3] += az
-                b[i, 4] += count
+            for start in range(c * pair_sums.BLOCK, n, nchunks * pair_sums.BLOCK):  # blocks dealt out in turn
+                for i in range(start, min(start + pair_sums.BLOCK, n)):
+                    xi = pos[i, 0]
+                    yi = pos[i, 1]
+                    zi = pos[i, 2]
+                    vxi = vel[i, 0]
+                    vyi = vel[i, 1]
+                    vzi = vel[i, 2]
+                    rhoi = rho[i]
+                    pri = pr[i]
+                    dr = 0.0
+                    ax = 0.0
+                    ay = 0.0
+                    az = 0.0
+                    count = 0.0
+                    for q in range(nhalf[i], ncount[i]):  # the pairs j > i: each term of i, then the same pair seen from j
+                        j = nidx[i, q]
+                        dx = xi - pos[j, 0]
+                        dy = yi - pos[j, 1]
+                        dz = zi - pos[j, 2]
+                        r2 = dx * dx + dy * dy + dz * dz
+                        if r2 >= r2max:
+                            continue
+                        r = r2**0.5
+                        F = wendland_f(r, h, alpha)
+                        dvx = vxi - vel[j, 0]
+                        dvy = vyi - vel[j, 1]
+                        dvz = vzi - vel[j, 2]
+                        rhoj = rho[j]
+                        vr = dvx * dx + dvy * dy + dvz * dz
+                        sp = -m * (pri + pr[j]) * F
+                        dr += m * F * vr + diff(r2, dz, F, rhoi, rhoj, m, prm)
+                        vx, vy, vz = visc(i, j, dx, dy, dz, r2, F, dvx, dvy, dvz, rhoi, rhoj, m, tau, prm)
+                        ax += sp * dx + vx
+                        ay += sp * dy + vy
+                        az += sp * dz + vz
+                        count += 1.0
+                        b[j, 0] += m * F * vr + diff(r2, -dz, F, rhoj, rhoi, m, prm)
+                        vx, vy, vz = visc(j, i, -dx, -dy, -dz, r2, F, -dvx, -dvy, -dvz, rhoj, rhoi, m, tau, prm)
+                        b[j, 1] += vx - sp * dx
+                        b[j, 2] += vy - sp * dy
+                        b[j, 3] += vz - sp * dz
+                        b[j, 4] += 1.0
+                    for q in range(wcount[i]):
+                        k = widx[i, q]
+                        dx = xi - wpos[k, 0]
+                        dy = yi - wpos[k, 1]
+                        dz = zi - wpos[k, 2]
+                        r2 = dx * dx + dy * dy + dz * dz
+                        if r2 >= r2max:
+                            continue
+                        r = r2**0.5
+                        F = wendland_f(r, h, alpha)
+                        dvx = vxi - wvel[k, 0]
+                        dvy = vyi - wvel[k, 1]
+                        dvz = vzi - wvel[k, 2]
+                        dr += wall_continuity(F, dvx * dx + dvy * dy + dvz * dz, prm)
+                        dr += wall_diff(r2, dz, F, rhoi, wrho[k], mw, prm)
+                        fx, fy, fz = wall_force(dx, dy, dz, r2, r, F, pri, wpr[k], prm)
+                        vx, vy, vz = wall_visc(i, k, dx, dy, dz, r2, F, dvx, dvy, dvz, rhoi, rhoi, mw, tau, prm)
+                        ax += fx + vx
+                        ay += fy + vy
+                        az += fz + vz
+                    b[i, 0] += dr
+                    b[i, 1] += ax
+                    b[i, 2] += ay
+                    b[i, 3] += az
+                    b[i, 4] += count
         gz = prm[P.GZ]
         for i in nb.prange(n):
             drho[i] = pair_sums.total(buf, i, 0)

@@ -3,15 +3,16 @@
 A gathered sum A_i = sum_j a(i, j) over every particle's neighbours meets each pair twice.
 The rate loop of ``forces`` walks only the pairs j > i of each row (``neighbours.half_start``)
 and adds a(i, j) to i and a(j, i) to j, which shares the distance, the kernel gradient and
-the loads between the two.  Measured on `paper-nonbreaking` (SPS, one thread, nothing else
-running): a rate evaluation 126 -> 110 ms.  The velocity gradient gathers: its nine
-components to add to j cost what the shared pair saves (48 -> 43 ms on one thread, no gain on two).
+the loads between the two.  (The velocity gradient gathers: adding its nine components to j
+cost what the shared pair saved, measured.)
 
-To add from several threads without races, the particles are cut into one chunk of
-consecutive rows per thread.  Chunk c adds into its own buffer ``buf[c]``, which holds
-rows from the chunk's first particle on (a pair j > i never reaches below it), and
-``total`` sums a row over the chunks in chunk order.  The sums are the same for the
-same thread count, run after run; they differ from a gathered sum, and between thread
+To add from several threads without races, each thread's chunk adds into its own buffer
+``buf[c]`` and ``total`` sums a row over the chunks in order.  A chunk takes every
+nchunks-th block of ``BLOCK`` consecutive particles: the particles are sorted by cell, z
+slowest, and the bed rows cost more than the surface (`paper-nonbreaking`: the lower half
+of the particles has 1.75 M fluid pairs and 1.27 M wall candidates, the upper half 1.54 M and
+0.74 M), so dealing the blocks out in turn gives each thread its share of both.  The sums are the same for
+the same thread count, run after run; they differ from a gathered sum, and between thread
 counts, in the last bits only.
 """
 
@@ -19,6 +20,7 @@ import numba as nb
 import numpy as np
 
 WIDTH = 5  # buffer columns: d rho / dt, the acceleration and the neighbour count
+BLOCK = 512  # consecutive particles per block
 
 
 def workspace(buf, n: int) -> np.ndarray:
@@ -28,26 +30,18 @@ def workspace(buf, n: int) -> np.ndarray:
 
 
 @nb.njit(inline="always", cache=True)
-def first_row(c, nchunks, n):
-    """First particle of chunk c of n particles cut into ``nchunks`` chunks."""
-    return c * n // nchunks
-
-
-@nb.njit(inline="always", cache=True)
 def clear(buf, c, ncols):
-    """Zero the rows chunk c can add to (its first particle on) in the first ``ncols`` columns."""
+    """Zero the first ``ncols`` columns of chunk c's buffer."""
     b = buf[c]
-    for i in range(first_row(c, buf.shape[0], buf.shape[1]), buf.shape[1]):
+    for i in range(buf.shape[1]):
         for k in range(ncols):
             b[i, k] = 0.0
 
 
 @nb.njit(inline="always", cache=True)
 def total(buf, i, col):
-    """Row i of column ``col`` summed over the chunks in order (a chunk that starts after i never reaches it)."""
+    """Row i of column ``col`` summed over the chunks in order."""
     s = 0.0
     for c in range(buf.shape[0]):
-        if first_row(c, buf.shape[0], buf.shape[1]) > i:
-            break
         s += buf[c, i, col]
     return s

@@ -482,14 +482,19 @@ def resolve(case: Case) -> Resolved:
         runup_law_R_over_D=R_law, paddle_start=wave.t_start, paddle_duration=wave.duration, wave_arrival=arrival,
         end_time=end,
         settle_damping=case.wave.settle_damping if case.wave.settle_damping is not None
-        else seiche_damping_time(l1 + D / math.tan(math.radians(beta)), D, g),
+        else seiche_damping_time(still_water_length(l1, D, beta), D, g),
     )
+
+
+def still_water_length(l1: float, D: float, beta_deg: float) -> float:
+    """Length of the still water from the paddle to the shoreline: the constant depth l1 and the wet beach D / tan(beta)."""
+    return l1 + D / math.tan(math.radians(beta_deg))
 
 
 def wave_arrival(wave: Goring, l1: float, beta_deg: float) -> float:
     """When the crest reaches the still-water shoreline: it leaves the paddle at ``t_mid`` and crosses the
-    constant depth l1 and the wet beach D / tan(beta) at the celerity C = sqrt(g (D + H)) (Eq. 16)."""
-    return wave.t_mid + (l1 + wave.D / math.tan(math.radians(beta_deg))) / wave.celerity
+    still water (``still_water_length``) at the celerity C = sqrt(g (D + H)) (Eq. 16)."""
+    return wave.t_mid + still_water_length(l1, wave.D, beta_deg) / wave.celerity
 
 
 def caveats(case: Case, resolved: Resolved, end_time: float | None = None) -> list[str]:

@@ -22,8 +22,10 @@ def demo(tmp_path_factory):
 @pytest.mark.xfail(strict=False, reason=(
     "known defect: the demo sits at the 15 % edge. Six realisations (paddle start 2.9/3.0/3.1 s, settling tau, "
     "the 0.5.1/0.5.2 SPS stepping, numba's cached velocity gradient) gave 0.2694, 0.2694, 0.2776, 0.2801, 0.2765, "
-    "0.2788: mean 0.2753 (-14.5 %), two outside; this version's run is 0.2694 (-16.4 %) on the machine of 0.5.6 "
-    "and 0.2767 (-14.1 %, 25 183 steps against 25 187) on the AMD EPYC of 0.5.7, the same physics"))
+    "0.2788: mean 0.2753 (-14.5 %), two outside; 0.5.9's run was 0.2694 (-16.4 %) on the machine of 0.5.6 "
+    "and 0.2767 (-14.1 %) on the AMD EPYC of 0.5.7, the same physics; 0.5.10's symmetric rate loop (pair_sums), which "
+    "adds the same terms in another order, gives 0.2779 (-13.7 %) there, and 0.2700 (-16.2 %) with its chunks cut "
+    "contiguously"))
 def test_runup_matches_paper(demo):
     """R/D within 15 % of the paper's (3-D) 0.3221, the issue's tolerance.  Counted from the shoreline's own
     height when the paddle starts (1.4 cm up the beach, the MK bed-row creep: boundary) it is 0.24

@@ -29,6 +29,7 @@ import numba as nb
 from . import params as P
 from .density_diffusion import tait_root_minus_one
 from .kernels import wendland_w
+from .neighbours import offset
 
 
 @nb.njit(parallel=True, fastmath=True, cache=True)
@@ -46,10 +47,7 @@ def shepard_density(pos, rho, ncount, nidx, prm, hydrostatic, out):
         den = w0 / rho[i]
         for q in range(ncount[i]):
             j = nidx[i, q]
-            dx = pos[i, 0] - pos[j, 0]
-            dy = pos[i, 1] - pos[j, 1]
-            dz = pos[i, 2] - pos[j, 2]
-            r2 = dx * dx + dy * dy + dz * dz
+            _, _, dz, r2 = offset(pos[i, 0], pos[i, 1], pos[i, 2], pos, j)
             if r2 >= r2max:
                 continue
             v = wendland_w(r2**0.5, h, alpha) / rho[j]

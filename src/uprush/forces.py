@@ -21,6 +21,7 @@ import numba as nb
 from . import boundary, density_diffusion, pair_sums, viscosity, wall_pressure
 from . import params as P
 from .kernels import wendland_f
+from .neighbours import offset
 
 VISCOSITY = {"artificial": viscosity.artificial, "laminar": viscosity.laminar, "sps": viscosity.sps}
 # Wall particles carry no SPS stress: against walls the SPS model uses the laminar term.
@@ -93,17 +94,12 @@ def build_rates(model: str, diffusion: str | None, walls: str = "monaghan-kajtar
                     count = 0.0
                     for q in range(nhalf[i], ncount[i]):  # the pairs j > i: each term of i, then the same pair seen from j
                         j = nidx[i, q]
-                        dx = xi - pos[j, 0]
-                        dy = yi - pos[j, 1]
-                        dz = zi - pos[j, 2]
-                        r2 = dx * dx + dy * dy + dz * dz
+                        dx, dy, dz, r2 = offset(xi, yi, zi, pos, j)
                         if r2 >= r2max:
                             continue
                         r = r2**0.5
                         F = wendland_f(r, h, alpha)
-                        dvx = vxi - vel[j, 0]
-                        dvy = vyi - vel[j, 1]
-                        dvz = vzi - vel[j, 2]
+                        dvx, dvy, dvz, _ = offset(vxi, vyi, vzi, vel, j)
                         rhoj = rho[j]
                         vr = dvx * dx + dvy * dy + dvz * dz
                         sp = -m * (pri + pr[j]) * F
@@ -121,17 +117,12 @@ def build_rates(model: str, diffusion: str | None, walls: str = "monaghan-kajtar
                         b[j, 4] += 1.0
                     for q in range(wcount[i]):
                         k = widx[i, q]
-                        dx = xi - wpos[k, 0]
-                        dy = yi - wpos[k, 1]
-                        dz = zi - wpos[k, 2]
-                        r2 = dx * dx + dy * dy + dz * dz
+                        dx, dy, dz, r2 = offset(xi, yi, zi, wpos, k)
                         if r2 >= r2max:
                             continue
                         r = r2**0.5
                         F = wendland_f(r, h, alpha)
-                        dvx = vxi - wvel[k, 0]
-                        dvy = vyi - wvel[k, 1]
-                        dvz = vzi - wvel[k, 2]
+                        dvx, dvy, dvz, _ = offset(vxi, vyi, vzi, wvel, k)
                         dr += wall_continuity(F, dvx * dx + dvy * dy + dvz * dz, prm)
                         dr += wall_diff(r2, dz, F, rhoi, wrho[k], mw, prm)
                         fx, fy, fz = wall_force(dx, dy, dz, r2, r, F, pri, wpr[k], prm)

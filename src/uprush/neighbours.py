@@ -172,6 +172,16 @@ def neighbour_list(qpos, tpos, tstart, grid: CellGrid, radius, same, idx=None):
         idx = np.empty((n, need + need // 4 + 1), dtype=np.int32)
 
 
+@nb.njit(inline="always", cache=True)
+def offset(x, y, z, pos, j):
+    """(x, y, z) - pos[j] and its squared length: the pair geometry every loop over a list starts with
+    (with velocities for (x, y, z) and ``pos``, the relative velocity)."""
+    dx = x - pos[j, 0]
+    dy = y - pos[j, 1]
+    dz = z - pos[j, 2]
+    return dx, dy, dz, dx * dx + dy * dy + dz * dz
+
+
 @nb.njit(cache=True, parallel=True)
 def half_start(count, idx, out):
     """First entry of each row of a particle's own Verlet list (``same``) with target j > i.

@@ -11,6 +11,7 @@ import numpy as np
 
 from . import params as P
 from .kernels import wendland_f
+from .neighbours import offset
 
 
 # Not cached: numba's cached build of this loop gives results that differ in the last bits from a
@@ -26,10 +27,7 @@ def velocity_gradient(pos, vel, vol, ncount, nidx, prm, grad):
         gxx = gxy = gxz = gyx = gyy = gyz = gzx = gzy = gzz = 0.0
         for q in range(ncount[i]):
             j = nidx[i, q]
-            dx = pos[i, 0] - pos[j, 0]
-            dy = pos[i, 1] - pos[j, 1]
-            dz = pos[i, 2] - pos[j, 2]
-            r2 = dx * dx + dy * dy + dz * dz
+            dx, dy, dz, r2 = offset(pos[i, 0], pos[i, 1], pos[i, 2], pos, j)
             if r2 >= r2max:
                 continue
             s = vol[j] * wendland_f(r2**0.5, h, alpha)

@@ -29,6 +29,7 @@ import numpy as np
 
 from . import params as P
 from .kernels import wendland_w
+from .neighbours import offset
 
 
 @nb.njit(parallel=True, fastmath=True, cache=True)
@@ -51,10 +52,7 @@ def extrapolate(wpos, wacc, pos, rho, p, count, idx, prm, prw, wrho):
         sz = 0.0
         for q in range(count[k]):
             j = idx[k, q]
-            dx = wpos[k, 0] - pos[j, 0]
-            dy = wpos[k, 1] - pos[j, 1]
-            dz = wpos[k, 2] - pos[j, 2]
-            r2 = dx * dx + dy * dy + dz * dz
+            dx, dy, dz, r2 = offset(wpos[k, 0], wpos[k, 1], wpos[k, 2], pos, j)
             if r2 >= r2max:
                 continue
             w = wendland_w(r2**0.5, h, alpha)

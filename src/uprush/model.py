@@ -197,11 +197,11 @@ class Model:
         stays under the skin: ``step`` rebuilds before either can happen.
         """
         _, order, self.cstart = bin_particles(self.pos_built, self.grid)
-        for name in FLUID_ARRAYS + (("tau",) if self.sps else ()):
-            setattr(self, name, getattr(self, name)[order])
+        for name in FLUID_ARRAYS + (("tau",) if self.sps else ()):  # np.take: 4x a[order] on (n, 3) rows
+            setattr(self, name, np.take(getattr(self, name), order, axis=0))
         _, worder, self.wstart = bin_particles(self.wpos_built, self.grid)
         for name in WALL_ARRAYS:
-            setattr(self, name, getattr(self, name)[worder])
+            setattr(self, name, np.take(getattr(self, name), worder, axis=0))
         args = (self.grid, self.list_radius)
         self.nlist = neighbour_list(self.pos_built, self.pos_built, self.cstart, *args, True, self.nlist[1])
         self.nhalf = np.empty(len(self.pos_built), dtype=np.int32)

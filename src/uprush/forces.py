@@ -75,7 +75,7 @@ def build_rates(model: str, diffusion: str | None, walls: str = "monaghan-kajtar
         n = pos.shape[0]
         nchunks = buf.shape[0]
         for c in nb.prange(nchunks):
-            pair_sums.clear(buf, c, 5)
+            pair_sums.clear(buf, c)
             b = buf[c]
             for start in range(c * pair_sums.BLOCK, n, nchunks * pair_sums.BLOCK):  # blocks dealt out in turn
                 for i in range(start, min(start + pair_sums.BLOCK, n)):

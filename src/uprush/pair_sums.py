@@ -30,11 +30,11 @@ def workspace(buf, n: int) -> np.ndarray:
 
 
 @nb.njit(inline="always", cache=True)
-def clear(buf, c, ncols):
-    """Zero the first ``ncols`` columns of chunk c's buffer."""
+def clear(buf, c):
+    """Zero chunk c's buffer."""
     b = buf[c]
     for i in range(buf.shape[1]):
-        for k in range(ncols):
+        for k in range(buf.shape[2]):
             b[i, k] = 0.0
 
 

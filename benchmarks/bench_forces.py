@@ -35,9 +35,9 @@ from uprush.simulation import Simulation
 
 def wall_pairs(m):
     """Fluid-wall pairs within 2h (counted once, outside the timing)."""
-    count, idx = m.wlist
-    query = np.repeat(np.arange(m.n_fluid), count)
-    targets = idx[np.arange(idx.shape[1]) < count[:, None]]
+    wl = m.wlist
+    query = np.repeat(np.arange(m.n_fluid), wl.count)
+    targets = np.concatenate([wl.idx[a:b] for a, b in zip(wl.first, wl.end)])
     r2 = ((m.pos[query] - m.wpos[targets]) ** 2).sum(axis=1)
     return int((r2 < 4.0 * m.resolved.h**2).sum())
 

@@ -19,19 +19,19 @@ def _block(dim, n=12, dx=0.02):
     grid = CellGrid.covering(pos.min(axis=0), pos.max(axis=0), h, dim)
     _, order, start = bin_particles(pos, grid)
     pos = pos[order]
-    ncount, nidx = neighbour_list(pos, pos, start, grid, 2.0 * h, True)
+    rows = neighbour_list(pos, pos, start, grid, 2.0 * h, True).rows
     prm = P.pack(h=h, alpha=wendland_alpha(dim, h), rho0=1000.0, gz=-9.81, tait_b=tait_b(1000.0, 20.0))
-    return pos, ncount, nidx, prm
+    return pos, rows, prm
 
 
 @pytest.mark.parametrize("dim", [2, 3])
 def test_uniform_density_is_kept_everywhere(dim):
     """A uniform density is a fixed point of the filter, to round-off, at the block's edges and corners too
     (where the plain sum sum_j m_j W_ij reads 38 % low in 2-D, 51 % in 3-D)."""
-    pos, ncount, nidx, prm = _block(dim)
+    pos, rows, prm = _block(dim)
     rho = np.full(len(pos), 1003.7)
     out = np.empty_like(rho)
-    shepard_density(pos, rho, ncount, nidx, prm, 0.0, out)
+    shepard_density(pos, rho, *rows, prm, 0.0, out)
     np.testing.assert_allclose(out, 1003.7, rtol=1e-12)
 
 
@@ -39,12 +39,12 @@ def test_uniform_density_is_kept_everywhere(dim):
 def test_particle_scale_noise_is_removed(dim):
     """A checkerboard of +-1 % (the shortest wave the lattice holds) loses over 80 % of its amplitude in the
     interior in one pass; the mean is kept to 1e-4."""
-    pos, ncount, nidx, prm = _block(dim)
+    pos, rows, prm = _block(dim)
     idx = np.rint(pos / 0.02).astype(int).sum(axis=1)
     noise = np.where(idx % 2 == 0, 1.0, -1.0) * 10.0
     rho = 1000.0 + noise
     out = np.empty_like(rho)
-    shepard_density(pos, rho, ncount, nidx, prm, 0.0, out)
+    shepard_density(pos, rho, *rows, prm, 0.0, out)
     lo, hi = pos.min(axis=0) + 0.06, pos.max(axis=0) - 0.06
     inner = np.all((pos >= lo) | (np.ptp(pos, axis=0) == 0), axis=1) & np.all((pos <= hi) | (np.ptp(pos, axis=0) == 0), axis=1)
     assert inner.sum() > 10
@@ -60,14 +60,14 @@ def test_dynamic_filter_keeps_water_at_hydrostatic_rest(dim):
     hydrostatic difference is taken about rho0, as in Fourtakas et al.; measured 4.3e-6), while the plain filter
     takes over 2 % of the bottom layer's hydrostatic excess rho - rho0 (its pressure) at each pass (measured
     2.5 %: it averages in the lighter water above)."""
-    pos, ncount, nidx, prm = _block(dim)
+    pos, rows, prm = _block(dim)
     b = prm[P.TAIT_B]
     z = pos[:, 2]
     rho = 1000.0 * (1.0 + 1000.0 * 9.81 * (z.max() - z) / b) ** (1.0 / 7.0)
     out = np.empty_like(rho)
-    shepard_density(pos, rho, ncount, nidx, prm, 1.0, out)
+    shepard_density(pos, rho, *rows, prm, 1.0, out)
     np.testing.assert_allclose(out, rho, rtol=1e-5)
-    shepard_density(pos, rho, ncount, nidx, prm, 0.0, out)
+    shepard_density(pos, rho, *rows, prm, 0.0, out)
     bottom = z == z.min()
     assert np.all(rho[bottom] - out[bottom] > 0.02 * (rho[bottom] - 1000.0))
 

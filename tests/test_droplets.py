@@ -21,22 +21,21 @@ def test_full_support_counts_a_lattice_inside_2h():
 
 @pytest.mark.parametrize("seed", [0, 1])
 def test_piece_sizes_match_connected_components(seed):
-    """Union-find over a padded Verlet list gives the component sizes of scipy's graph search."""
+    """Union-find over a Verlet list gives the component sizes of scipy's graph search."""
     rng = np.random.default_rng(seed)
     pos = rng.uniform(0.0, 1.0, (400, 3))
     pos[:, 1] = 0.0
     radius = 0.06
     pairs = cKDTree(pos).query_pairs(1.5 * radius, output_type="ndarray")  # a list with a skin, as the model's
-    count = np.zeros(len(pos), dtype=np.int32)
-    idx = np.zeros((len(pos), 64), dtype=np.int32)
-    for i, j in np.concatenate([pairs, pairs[:, ::-1]]):
-        idx[i, count[i]] = j
-        count[i] += 1
+    both = np.concatenate([pairs, pairs[:, ::-1]])
+    both = both[np.argsort(both[:, 0], kind="stable")]
+    end = np.cumsum(np.bincount(both[:, 0], minlength=len(pos)))
+    first, idx = end - np.bincount(both[:, 0], minlength=len(pos)), both[:, 1].astype(np.int32)
     near = np.linalg.norm(pos[pairs[:, 0]] - pos[pairs[:, 1]], axis=1) < radius
     a, b = pairs[near].T
     _, label = connected_components(coo_matrix((np.ones(len(a)), (a, b)), shape=(len(pos),) * 2), directed=False)
     want = np.bincount(label)[label]
-    assert np.array_equal(droplets.piece_sizes(pos, count, idx, radius), want)
+    assert np.array_equal(droplets.piece_sizes(pos, first, end, idx, radius), want)
     assert want.min() == 1 and want.max() > 21  # both lone particles and a large piece occur
 
 

@@ -27,16 +27,16 @@ def _cloud(dim):
     grid = CellGrid.covering(pos.min(axis=0), pos.max(axis=0), 1.15 * H, dim)
     _, order, start = bin_particles(pos, grid)
     pos = pos[order]
-    count, idx = neighbour_list(pos, pos, start, grid, 2.3 * H, True)
-    half = np.empty(len(pos), dtype=np.int32)
-    half_start(count, idx, half)
+    lst = neighbour_list(pos, pos, start, grid, 2.3 * H, True)
+    half = np.empty(len(pos), dtype=np.int64)
+    half_start(*lst.rows, half)
     vel = np.sin(7.0 * pos + 1.0) * [0.3, 0.2 if dim == 3 else 0.0, 0.1]
     rho = 1000.0 * (1.0 + 0.01 * rng.standard_normal(len(pos)))
     pr = 1e4 * rng.uniform(0.5, 1.5, len(pos)) / rho**2
     tau = 1e-6 * rng.standard_normal((len(pos), 6))
     prm = P.pack(h=H, alpha=wendland_alpha(dim, H), mass=M, wall_mass=M, nu=NU, gz=GZ, c0=C0, rho0=1000.0,
                  delta=DELTA, tait_b=B)
-    return pos, vel, rho, pr, tau, (count, idx, half), prm
+    return pos, vel, rho, pr, tau, (half, lst.end, lst.idx), prm
 
 
 def _pairs(pos, prm):
@@ -63,11 +63,11 @@ def rates_of():
 
 def _rates(rates, cloud, chunks):
     """drho, acc and nnb of the cloud, without walls, from ``chunks`` chunks."""
-    pos, vel, rho, pr, tau, (count, idx, half), prm = cloud
+    pos, vel, rho, pr, tau, upper, prm = cloud
     n = len(pos)
     drho, acc, nnb = np.zeros(n), np.zeros((n, 3)), np.zeros(n, dtype=np.int64)
-    no_walls = (np.zeros(n, dtype=np.int32), np.zeros((n, 1), dtype=np.int32))
-    rates(pos, vel, rho, pr, tau, count, idx, half, np.zeros((1, 3)), np.zeros((1, 3)), np.zeros(1), np.zeros(1),
+    no_walls = (np.zeros(n, dtype=np.int64), np.zeros(n, dtype=np.int64), np.zeros(1, dtype=np.int32))
+    rates(pos, vel, rho, pr, tau, *upper, np.zeros((1, 3)), np.zeros((1, 3)), np.zeros(1), np.zeros(1),
           *no_walls, prm, np.empty((chunks, n, 5)), drho, acc, nnb)
     return drho, acc, nnb
 

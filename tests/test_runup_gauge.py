@@ -11,16 +11,15 @@ RADIUS = 2.6 * DX  # 2h at h = 1.3 dx
 
 
 def _lists(pos):
-    """A full Verlet list (both directions) of radius 1.15 x 2h, as the model's, and the neighbour counts within 2h."""
+    """The rows (first, end, idx) of a full Verlet list (both directions) of radius 1.15 x 2h, as the model's,
+    and the neighbour counts within 2h."""
     tree = cKDTree(pos)
     rows = tree.query_ball_point(pos, 1.15 * RADIUS)
     rows = [[j for j in r if j != i] for i, r in enumerate(rows)]
-    count = np.array([len(r) for r in rows], dtype=np.int32)
-    idx = np.zeros((len(pos), count.max()), dtype=np.int32)
-    for i, r in enumerate(rows):
-        idx[i, : len(r)] = r
+    end = np.cumsum([len(r) for r in rows])
+    idx = np.concatenate(rows).astype(np.int32)
     nnb = np.array([sum(np.linalg.norm(pos[j] - pos[i]) < RADIUS for j in r) for i, r in enumerate(rows)])
-    return count, idx, nnb
+    return (np.concatenate([[0], end[:-1]]), end, idx), nnb
 
 
 def _beach_with_beads(n_beads):
@@ -36,17 +35,17 @@ def test_beads_pass_the_paper_gauge_but_not_the_body_gauge():
     """Each bead particle has 3 neighbours (the 2-D threshold), so the paper's gauge stands on the last
     bead; the body gauge on the end of the film, which is connected to the water."""
     pos = _beach_with_beads(3)
-    count, idx, nnb = _lists(pos)
+    rows, nnb = _lists(pos)
     last_bead = shoreline_particle(pos, nnb, 3)
     assert pos[last_bead, 0] > 0.55
-    i = body_shoreline_particle(pos, nnb, 3, count, idx, RADIUS, 21)
+    i = body_shoreline_particle(pos, nnb, 3, *rows, RADIUS, 21)
     assert np.isclose(pos[i, 0], 0.3 + 8 * DX)  # the last film particle has only 2 neighbours
 
 
 def test_body_gauge_equals_paper_gauge_without_beads():
     pos = _beach_with_beads(0)
-    count, idx, nnb = _lists(pos)
-    assert body_shoreline_particle(pos, nnb, 3, count, idx, RADIUS, 21) == shoreline_particle(pos, nnb, 3)
+    rows, nnb = _lists(pos)
+    assert body_shoreline_particle(pos, nnb, 3, *rows, RADIUS, 21) == shoreline_particle(pos, nnb, 3)
 
 
 def test_a_piece_as_large_as_the_threshold_is_body():
@@ -54,17 +53,17 @@ def test_a_piece_as_large_as_the_threshold_is_body():
     body = [(i * DX, 0.0, k * DX) for i in range(30) for k in range(8)]
     piece = [(0.6 + a * DX, 0.0, c * DX) for a in range(7) for c in range(3)]  # 21 particles
     pos = np.array(body + piece, dtype=float)
-    count, idx, nnb = _lists(pos)
-    assert pos[body_shoreline_particle(pos, nnb, 3, count, idx, RADIUS, 21), 0] > 0.6
-    assert pos[body_shoreline_particle(pos, nnb, 3, count, idx, RADIUS, 22), 0] < 0.3
+    rows, nnb = _lists(pos)
+    assert pos[body_shoreline_particle(pos, nnb, 3, *rows, RADIUS, 21), 0] > 0.6
+    assert pos[body_shoreline_particle(pos, nnb, 3, *rows, RADIUS, 22), 0] < 0.3
 
 
 def test_gauge_keeps_the_highest_run_up_after_the_start():
     pos = _beach_with_beads(2)
-    count, idx, nnb = _lists(pos)
+    rows, nnb = _lists(pos)
     g = RunupGauge(depth=0.0, min_neighbours=3, t_start=1.0, min_piece=21)
-    g.update(0.5, pos, nnb, (count, idx), RADIUS)
+    g.update(0.5, pos, nnb, rows, RADIUS)
     assert g.R == -np.inf  # before the paddle start: shoreline kept, run-up not
     pos[:, 2] += 0.02
-    g.update(1.5, pos, nnb, (count, idx), RADIUS)
+    g.update(1.5, pos, nnb, rows, RADIUS)
     assert np.isclose(g.R, 0.02) and g.t_R == 1.5 and np.isclose(g.x_R, 0.38)

@@ -23,9 +23,9 @@ def _wall_pressure(fluid, p, rho, wall, wacc):
     prm, b = _prm()
     grid = CellGrid.covering(np.minimum(fluid.min(0), wall.min(0)), np.maximum(fluid.max(0), wall.max(0)), H, 2)
     _, order, start = bin_particles(fluid, grid)
-    count, idx = neighbour_list(wall, fluid[order], start, grid, 2.0 * H, False)
+    rows = neighbour_list(wall, fluid[order], start, grid, 2.0 * H, False).rows
     prw, wrho = np.zeros(len(wall)), np.zeros(len(wall))
-    wall_pressure.extrapolate(wall, wacc, fluid[order], rho[order], p[order], count, idx, prm, prw, wrho)
+    wall_pressure.extrapolate(wall, wacc, fluid[order], rho[order], p[order], *rows, prm, prw, wrho)
     assert wrho == pytest.approx(eos.density(prw * wrho**2, RHO0, b), rel=1e-12)
     # back from p / rho_w^2 to p_w: p = rho0 (1 + p/B)^(2/7) prw, solved by fixed point
     pw = prw * RHO0**2
@@ -137,11 +137,11 @@ def test_spray_leaving_an_adami_wall_stays_in_the_density_band():
         dt = 1e-5
         for _ in range(int(2.0 * H / dt)):
             p = eos.pressure(rho, RHO0, b)
-            wall_pressure.extrapolate(wall, np.zeros_like(wall), pos, rho, p, np.ones(nw, dtype=np.int32),
-                                      np.zeros((nw, 1), dtype=np.int32), prm, prw, wrho)
-            rates(pos, vel, rho, p / rho**2, np.zeros((1, 6)), np.zeros(1, dtype=np.int32),
-                  np.zeros((1, 1), dtype=np.int32), np.zeros(1, dtype=np.int32), wall, np.zeros_like(wall), prw, wrho,
-                  np.array([nw], dtype=np.int32), np.arange(nw, dtype=np.int32)[None, :], prm, np.empty((1, 1, 5)),
+            wall_pressure.extrapolate(wall, np.zeros_like(wall), pos, rho, p, np.zeros(nw, dtype=np.int64),
+                                      np.ones(nw, dtype=np.int64), np.zeros(1, dtype=np.int32), prm, prw, wrho)
+            rates(pos, vel, rho, p / rho**2, np.zeros((1, 6)), np.zeros(1, dtype=np.int64), np.zeros(1, dtype=np.int64),
+                  np.zeros(1, dtype=np.int32), wall, np.zeros_like(wall), prw, wrho, np.zeros(1, dtype=np.int64),
+                  np.array([nw], dtype=np.int64), np.arange(nw, dtype=np.int32), prm, np.empty((1, 1, 5)),
                   drho, acc, nnb)
             rho, pos = rho + dt * drho, pos + dt * vel
         assert (rho[0] > 0.8 * RHO0) == survives, rho[0] / RHO0
@@ -184,10 +184,9 @@ def test_wall_friction_opposes_sliding_relative_to_the_wall():
         drho, acc, nnb = np.zeros(1), np.zeros((1, 3)), np.zeros(1, dtype=np.int64)
         dt, pushed = 1e-5, 0.0
         for _ in range(int(8 * ds / 0.5 / dt)):
-            rates(pos, vel, rho, np.zeros(1), np.zeros((1, 6)), np.zeros(1, dtype=np.int32),
-                  np.zeros((1, 1), dtype=np.int32), np.zeros(1, dtype=np.int32), wall, wvel, np.zeros(nw),
-                  np.full(nw, RHO0), np.array([nw], dtype=np.int32), np.arange(nw, dtype=np.int32)[None, :], prm,
-                  np.empty((1, 1, 5)), drho, acc, nnb)
+            rates(pos, vel, rho, np.zeros(1), np.zeros((1, 6)), np.zeros(1, dtype=np.int64), np.zeros(1, dtype=np.int64),
+                  np.zeros(1, dtype=np.int32), wall, wvel, np.zeros(nw), np.full(nw, RHO0), np.zeros(1, dtype=np.int64),
+                  np.array([nw], dtype=np.int64), np.arange(nw, dtype=np.int32), prm, np.empty((1, 1, 5)), drho, acc, nnb)
             pushed = max(pushed, acc[0, 0] * np.sign(vel[0, 0] - wall_u))
             vel[0, 0] += dt * acc[0, 0]
             pos[0, 0] += dt * vel[0, 0]

@@ -33,7 +33,7 @@ from .neighbours import offset
 
 
 @nb.njit(parallel=True, fastmath=True, cache=True)
-def shepard_density(pos, rho, ncount, nidx, prm, hydrostatic, out):
+def shepard_density(pos, rho, first, end, idx, prm, hydrostatic, out):
     """Fill ``out`` with the Shepard-filtered density of every fluid particle (equal masses cancel);
     ``hydrostatic`` = 1 filters the density less its hydrostatic part, 0 the density itself."""
     h = prm[P.H]
@@ -45,8 +45,8 @@ def shepard_density(pos, rho, ncount, nidx, prm, hydrostatic, out):
     for i in nb.prange(pos.shape[0]):
         num = w0
         den = w0 / rho[i]
-        for q in range(ncount[i]):
-            j = nidx[i, q]
+        for q in range(first[i], end[i]):
+            j = idx[q]
             _, _, dz, r2 = offset(pos[i, 0], pos[i, 1], pos[i, 2], pos, j)
             if r2 >= r2max:
                 continue

@@ -40,15 +40,15 @@ def _root(parent, i):
 
 
 @nb.njit(cache=True)
-def piece_sizes(pos, count, idx, radius):
+def piece_sizes(pos, first, end, idx, radius):
     """Size of the connected piece each particle belongs to (union-find over the Verlet list,
     pairs closer than ``radius`` joined; the list must hold every such pair)."""
     n = pos.shape[0]
     parent = np.arange(n)
     r2max = radius * radius
     for i in range(n):
-        for q in range(count[i]):
-            j = idx[i, q]
+        for q in range(first[i], end[i]):
+            j = idx[q]
             if joined(pos, i, j, r2max):
                 ri, rj = _root(parent, i), _root(parent, j)
                 if ri != rj:

@@ -53,9 +53,10 @@ def build_rates(model: str, diffusion: str | None, walls: str = "monaghan-kajtar
 
     The returned function fills ``drho``, ``acc`` (gravity included) and ``nnb``
     (fluid neighbours within 2h) for the fluid particles, given the fluid and wall
-    arrays, the fluid-fluid Verlet list with its half starts (``neighbours.half_start``: each
-    fluid pair is evaluated once, ``pair_sums``, into the per-chunk buffer ``buf``) and the
-    fluid-wall list (``neighbours.neighbour_list``);
+    arrays, the pairs j > i of the fluid-fluid Verlet list (``idx[nhalf[i]:nend[i]]``,
+    ``neighbours.half_start``: each fluid pair is evaluated once, ``pair_sums``, into the
+    per-chunk buffer ``buf``) and the fluid-wall list (``widx[wfirst[i]:wend[i]]``,
+    ``neighbours.neighbour_list``);
     ``pr`` is p/rho^2 of the fluid, ``wpr`` and ``wrho`` p/rho^2 and rho of the wall particles (read by the
     Adami wall only: its pressure force, continuity and density-diffusion terms).
     """
@@ -66,7 +67,7 @@ def build_rates(model: str, diffusion: str | None, walls: str = "monaghan-kajtar
     wall_force, wall_continuity = WALLS[walls]
 
     @nb.njit(parallel=True, fastmath=True)
-    def rates(pos, vel, rho, pr, tau, ncount, nidx, nhalf, wpos, wvel, wpr, wrho, wcount, widx, prm, buf, drho, acc, nnb):
+    def rates(pos, vel, rho, pr, tau, nhalf, nend, nidx, wpos, wvel, wpr, wrho, wfirst, wend, widx, prm, buf, drho, acc, nnb):
         h = prm[P.H]
         alpha = prm[P.ALPHA]
         m = prm[P.MASS]
@@ -92,8 +93,8 @@ def build_rates(model: str, diffusion: str | None, walls: str = "monaghan-kajtar
                     ay = 0.0
                     az = 0.0
                     count = 0.0
-                    for q in range(nhalf[i], ncount[i]):  # the pairs j > i: each term of i, then the same pair seen from j
-                        j = nidx[i, q]
+                    for q in range(nhalf[i], nend[i]):  # the pairs j > i: each term of i, then the same pair seen from j
+                        j = nidx[q]
                         dx, dy, dz, r2 = offset(xi, yi, zi, pos, j)
                         if r2 >= r2max:
                             continue
@@ -115,8 +116,8 @@ def build_rates(model: str, diffusion: str | None, walls: str = "monaghan-kajtar
                         b[j, 2] += vy - sp * dy
                         b[j, 3] += vz - sp * dz
                         b[j, 4] += 1.0
-                    for q in range(wcount[i]):
-                        k = widx[i, q]
+                    for q in range(wfirst[i], wend[i]):
+                        k = widx[q]
                         dx, dy, dz, r2 = offset(xi, yi, zi, wpos, k)
                         if r2 >= r2max:
                             continue

@@ -113,7 +113,8 @@ class Model:
         self.t = 0.0
         self.steps = 0
         self.rebuilds = 0  # Verlet-list builds (diagnostic; not part of the state)
-        self.nlist = self.wlist = self.flist = (None, None)
+        self.nlist = self.wlist = self.flist = None  # Verlet lists (neighbours.VerletList)
+        self.nhalf = None  # where each row of nlist reaches the targets j > i
         self.pairbuf = None  # per-thread sums of the symmetric pair loops (pair_sums)
         self._rebuild()
         self.evaluate(self.pos, self.vel, self.rho, self.t)
@@ -203,12 +204,13 @@ class Model:
         for name in WALL_ARRAYS:
             setattr(self, name, np.take(getattr(self, name), worder, axis=0))
         args = (self.grid, self.list_radius)
-        self.nlist = neighbour_list(self.pos_built, self.pos_built, self.cstart, *args, True, self.nlist[1])
-        self.nhalf = np.empty(len(self.pos_built), dtype=np.int32)
-        half_start(*self.nlist, self.nhalf)
-        self.wlist = neighbour_list(self.pos_built, self.wpos_built, self.wstart, *args, False, self.wlist[1])
+        self.nlist = neighbour_list(self.pos_built, self.pos_built, self.cstart, *args, True, self.nlist)
+        if self.nhalf is None or len(self.nhalf) != self.n_fluid:
+            self.nhalf = np.empty(self.n_fluid, dtype=np.int64)
+        half_start(*self.nlist.rows, self.nhalf)
+        self.wlist = neighbour_list(self.pos_built, self.wpos_built, self.wstart, *args, False, self.wlist)
         if self.adami:  # wall-to-fluid pairs, for the wall pressure
-            self.flist = neighbour_list(self.wpos_built, self.pos_built, self.cstart, *args, False, self.flist[1])
+            self.flist = neighbour_list(self.wpos_built, self.pos_built, self.cstart, *args, False, self.flist)
         self.rebuilds += 1
 
     # -- physics ----------------------------------------------------------
@@ -226,7 +228,7 @@ class Model:
         rho = self.rho if rho is None else rho
         velocity_gradient(
             self.pos if pos is None else pos, self.vel if vel is None else vel, self.mass / rho,
-            *self.nlist, self.prm, self.grad,
+            *self.nlist.rows, self.prm, self.grad,
         )
         return self.grad
 
@@ -239,11 +241,11 @@ class Model:
             self.nu_t_max = sps_stress(self.grad, rho, self.prm, self.tau)
         p = self.pressure(rho)
         if self.adami:
-            wall_pressure.extrapolate(self.wpos, self.wacc, pos, rho, p, *self.flist, self.prm, self.wpr, self.wrho)
+            wall_pressure.extrapolate(self.wpos, self.wacc, pos, rho, p, *self.flist.rows, self.prm, self.wpr, self.wrho)
         self.pairbuf = pair_sums.workspace(self.pairbuf, self.n_fluid)
         self._rates(
-            pos, vel, rho, p / (rho * rho), self.tau, *self.nlist, self.nhalf, self.wpos, self.wvel, self.wpr, self.wrho,
-            *self.wlist, self.prm, self.pairbuf, self.drho, self.acc, self.nnb,
+            pos, vel, rho, p / (rho * rho), self.tau, self.nhalf, self.nlist.end, self.nlist.idx,
+            self.wpos, self.wvel, self.wpr, self.wrho, *self.wlist.rows, self.prm, self.pairbuf, self.drho, self.acc, self.nnb,
         )
 
     def stable_dt(self) -> float:
@@ -297,5 +299,5 @@ class Model:
             # the lists still hold every pair within 2h: this step's rebuild test kept each particle
             # within skin/2 of its position at the build
             filtered = np.empty_like(self.rho)
-            shepard_density(self.pos, self.rho, *self.nlist, self.prm, self.filter_hydrostatic, filtered)
+            shepard_density(self.pos, self.rho, *self.nlist.rows, self.prm, self.filter_hydrostatic, filtered)
             self.rho = filtered

@@ -12,6 +12,7 @@ only when some particle has moved by half the skin, every few steps.
 """
 
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numba as nb
 import numpy as np
@@ -108,68 +109,113 @@ def _clamp(i, n):
     return 0 if i < 0 else (n - 1 if i > n - 1 else i)
 
 
+ROWS_PER_REGION = 256  # rows of a list that share one region of its index array
+
+
+class VerletList(NamedTuple):
+    """Targets of query i: ``idx[first[i]:end[i]]``, in increasing slot order.
+
+    The rows of each block of ``ROWS_PER_REGION`` queries lie one after another in a region of
+    ``idx``, ``idx[region[b]:region[b + 1]]``, sized to the block's pairs plus slack: the list takes
+    memory in proportion to its pairs, not to its longest row (a corner particle sees ten times the
+    wall particles of the mean).
+    """
+
+    first: np.ndarray  # (n,) int64
+    end: np.ndarray  # (n,) int64
+    idx: np.ndarray  # (region[-1],) int32
+    region: np.ndarray  # (blocks + 1,) int64
+
+    @property
+    def rows(self):
+        """(first, end, idx): what the loops over the list take."""
+        return self.first, self.end, self.idx
+
+    @property
+    def count(self):
+        """Targets of each query."""
+        return self.end - self.first
+
+
 @nb.njit(cache=True, parallel=True)
-def _scan(qpos, tpos, tstart, origin, cell, nx, ny, nz, radius, same, count, idx):
-    """Targets within ``radius`` of each query into ``idx[i, :count[i]]`` (as many as fit;
-    ``count`` is the true number); ``same``: queries are the targets, skip j == i.
+def _scan(qpos, tpos, tstart, origin, cell, nx, ny, nz, radius, same, region, first, end, idx, need):
+    """Targets within ``radius`` of each query into its block's region of ``idx`` (as many as fit),
+    ``need[b]``: the entries block b needs; ``same``: queries are the targets, skip j == i.
 
     Only the cells that the sphere of the query touches are visited: per row (iy, iz)
     the x-range of cells is cut to the chord the sphere leaves in that row.
     """
     r2max = radius * radius
     inv = 1.0 / cell
-    cap = idx.shape[1]
-    for i in nb.prange(qpos.shape[0]):
-        xi = qpos[i, 0]
-        yi = qpos[i, 1]
-        zi = qpos[i, 2]
-        k = 0
-        z0 = _clamp(int(np.floor((zi - radius - origin[2]) * inv)), nz)
-        z1 = _clamp(int(np.floor((zi + radius - origin[2]) * inv)), nz)
-        y0 = _clamp(int(np.floor((yi - radius - origin[1]) * inv)), ny)
-        y1 = _clamp(int(np.floor((yi + radius - origin[1]) * inv)), ny)
-        for jz in range(z0, z1 + 1):
-            gz = _gap(zi, jz, origin[2], cell)
-            for jy in range(y0, y1 + 1):
-                gy = _gap(yi, jy, origin[1], cell)
-                rest = r2max - gz * gz - gy * gy
-                if rest <= 0.0:
-                    continue
-                ext = np.sqrt(rest)
-                x0 = _clamp(int(np.floor((xi - ext - origin[0]) * inv)), nx)
-                x1 = _clamp(int(np.floor((xi + ext - origin[0]) * inv)), nx)
-                base = nx * (jy + ny * jz)
-                for j in range(tstart[base + x0], tstart[base + x1 + 1]):
-                    dx = xi - tpos[j, 0]
-                    dy = yi - tpos[j, 1]
-                    dz = zi - tpos[j, 2]
-                    if dx * dx + dy * dy + dz * dz < r2max and not (same and j == i):
-                        if k < cap:
-                            idx[i, k] = j
-                        k += 1
-        count[i] = k
+    n = qpos.shape[0]
+    for b in nb.prange(region.shape[0] - 1):
+        k = region[b]
+        cap = region[b + 1]
+        for i in range(b * ROWS_PER_REGION, min((b + 1) * ROWS_PER_REGION, n)):
+            first[i] = k
+            xi = qpos[i, 0]
+            yi = qpos[i, 1]
+            zi = qpos[i, 2]
+            z0 = _clamp(int(np.floor((zi - radius - origin[2]) * inv)), nz)
+            z1 = _clamp(int(np.floor((zi + radius - origin[2]) * inv)), nz)
+            y0 = _clamp(int(np.floor((yi - radius - origin[1]) * inv)), ny)
+            y1 = _clamp(int(np.floor((yi + radius - origin[1]) * inv)), ny)
+            for jz in range(z0, z1 + 1):
+                gz = _gap(zi, jz, origin[2], cell)
+                for jy in range(y0, y1 + 1):
+                    gy = _gap(yi, jy, origin[1], cell)
+                    rest = r2max - gz * gz - gy * gy
+                    if rest <= 0.0:
+                        continue
+                    ext = np.sqrt(rest)
+                    x0 = _clamp(int(np.floor((xi - ext - origin[0]) * inv)), nx)
+                    x1 = _clamp(int(np.floor((xi + ext - origin[0]) * inv)), nx)
+                    base = nx * (jy + ny * jz)
+                    for j in range(tstart[base + x0], tstart[base + x1 + 1]):
+                        dx = xi - tpos[j, 0]
+                        dy = yi - tpos[j, 1]
+                        dz = zi - tpos[j, 2]
+                        if dx * dx + dy * dy + dz * dz < r2max and not (same and j == i):
+                            if k < cap:
+                                idx[k] = j
+                            k += 1
+            end[i] = k
+        need[b] = k - region[b]
 
 
-def neighbour_list(qpos, tpos, tstart, grid: CellGrid, radius, same, idx=None):
-    """Verlet list (Verlet 1967): the targets of query i are ``idx[i, :count[i]]``.
+def _regions(need, longest):
+    """Region bounds for blocks that need ``need`` entries: an eighth more, and room for two of the
+    longest rows, so that the next builds, whose blocks hold slightly other particles, fit."""
+    region = np.zeros(len(need) + 1, dtype=np.int64)
+    np.cumsum(need + need // 8 + 2 * longest + 8, out=region[1:])
+    return region
 
-    Queries ``qpos`` against targets ``tpos`` (sorted by cell, cell table ``tstart`` on
-    ``grid``); any radius works, the grid's cell side sets how many candidates are
-    tested.  Targets of a query come in increasing slot order, so sums over the list
-    add in a fixed order.  Rows are padded to a common width, so one pass fills them;
-    pass the previous ``idx`` to reuse its memory (it is widened when a row overflows).
+
+def neighbour_list(qpos, tpos, tstart, grid: CellGrid, radius, same, previous: VerletList | None = None):
+    """Verlet list (Verlet 1967) of queries ``qpos`` against targets ``tpos`` (sorted by cell,
+    cell table ``tstart`` on ``grid``); any radius works, the grid's cell side sets how many
+    candidates are tested.  Targets of a query come in increasing slot order, so sums over
+    the list add in a fixed order.  Pass the ``previous`` list of the same queries to reuse
+    its memory: a block that outgrows its region makes the list re-laid and scanned again.
     """
     nx, ny, nz = grid.shape
     n = qpos.shape[0]
-    count = np.empty(n, dtype=np.int32)
-    if idx is None or idx.shape[0] != n:
-        idx = np.empty((n, 8), dtype=np.int32)
+    blocks = -(-n // ROWS_PER_REGION)
+    first = np.empty(n, dtype=np.int64)
+    end = np.empty(n, dtype=np.int64)
+    need = np.zeros(blocks, dtype=np.int64)
+    if previous is not None and len(previous.first) == n:
+        region, idx = previous.region, previous.idx
+    else:
+        region = _regions(np.full(blocks, 8 * ROWS_PER_REGION, dtype=np.int64), 0)
+        idx = np.empty(region[-1], dtype=np.int32)
     while True:
-        _scan(qpos, tpos, tstart, grid.origin, grid.cell, nx, ny, nz, radius, same, count, idx)
-        need = int(count.max()) if n else 0
-        if need <= idx.shape[1]:
-            return count, idx
-        idx = np.empty((n, need + need // 4 + 1), dtype=np.int32)
+        _scan(qpos, tpos, tstart, grid.origin, grid.cell, nx, ny, nz, radius, same, region, first, end, idx, need)
+        if (need <= np.diff(region)).all():
+            return VerletList(first, end, idx, region)
+        longest = int((end - first).max())
+        region = _regions(need, longest)
+        idx = np.empty(region[-1], dtype=np.int32)
 
 
 @nb.njit(inline="always", cache=True)
@@ -183,15 +229,15 @@ def offset(x, y, z, pos, j):
 
 
 @nb.njit(cache=True, parallel=True)
-def half_start(count, idx, out):
-    """First entry of each row of a particle's own Verlet list (``same``) with target j > i.
+def half_start(first, end, idx, out):
+    """Entry of each row of a particle's own Verlet list (``same``) where the targets j > i begin.
 
-    Rows hold their targets in increasing slot order, so ``idx[i, out[i]:count[i]]`` are the
+    Rows hold their targets in increasing slot order, so ``idx[out[i]:end[i]]`` are the
     pairs (i, j > i): each pair once, which the symmetric loops (``pair_sums``) walk.
     """
-    for i in nb.prange(count.shape[0]):
-        q = 0
-        while q < count[i] and idx[i, q] < i:
+    for i in nb.prange(first.shape[0]):
+        q = first[i]
+        while q < end[i] and idx[q] < i:
             q += 1
         out[i] = q
 

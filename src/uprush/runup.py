@@ -38,9 +38,9 @@ def shoreline_particle(pos, nnb, nmin):
 
 
 @nb.njit(cache=True)
-def body_shoreline_particle(pos, nnb, nmin, count, idx, radius, min_piece):
+def body_shoreline_particle(pos, nnb, nmin, first, end, idx, radius, min_piece):
     """Index of the attached fluid particle with the largest x whose connected piece (Verlet list
-    ``count``, ``idx``; pairs closer than ``radius``) holds at least ``min_piece`` particles (-1 if none).
+    rows ``idx[first[i]:end[i]]``; pairs closer than ``radius``) holds at least ``min_piece`` particles (-1 if none).
 
     Candidates are taken in decreasing x; a breadth-first search from each stops as soon as it has
     reached ``min_piece`` particles, and a piece found smaller is struck off whole.
@@ -64,8 +64,8 @@ def body_shoreline_particle(pos, nnb, nmin, count, idx, radius, min_piece):
         while head < tail and tail < min_piece:
             i = queue[head]
             head += 1
-            for q in range(count[i]):
-                j = idx[i, q]
+            for q in range(first[i], end[i]):
+                j = idx[q]
                 if state[j] == 0 and joined(pos, i, j, r2max):
                     state[j] = 2
                     queue[tail] = j
@@ -94,9 +94,9 @@ class RunupGauge:
 
     def update(self, t, pos, nnb, nlist=None, radius=0.0):
         """Measure the shoreline now; return (x, z) of the shoreline particle.  A gauge with ``min_piece``
-        needs the fluid Verlet list ``nlist`` = (count, idx) and the support radius 2h."""
+        needs the rows of the fluid Verlet list ``nlist`` = (first, end, idx) and the support radius 2h."""
         if self.min_piece:
-            i = body_shoreline_particle(pos, nnb, self.nmin, nlist[0], nlist[1], radius, self.min_piece)
+            i = body_shoreline_particle(pos, nnb, self.nmin, *nlist, radius, self.min_piece)
         else:
             i = shoreline_particle(pos, nnb, self.nmin)
         if i < 0:

@@ -138,7 +138,7 @@ class Simulation:
         bad = np.flatnonzero((ratio < DENSITY_BAND[0]) | (ratio > DENSITY_BAND[1]))
         if not bad.size:
             return 0
-        size = droplets.piece_sizes(m.pos, *m.nlist, 2.0 * m.prm[P.H])[bad]
+        size = droplets.piece_sizes(m.pos, *m.nlist.rows, 2.0 * m.prm[P.H])[bad]
         body = size >= self.droplet_size
         if body.any():
             k = np.flatnonzero(body)[np.argmax(np.abs(ratio[bad[body]] - 1.0))]
@@ -387,7 +387,7 @@ class Simulation:
         """Measure the shoreline with both run-up gauges (the paper's and the body of water's); every step."""
         m = self.model
         self.runup.update(m.t, m.pos, m.nnb)
-        self.runup_body.update(m.t, m.pos, m.nnb, m.nlist, 2.0 * m.prm[P.H])
+        self.runup_body.update(m.t, m.pos, m.nnb, m.nlist.rows, 2.0 * m.prm[P.H])
 
     def _kinetic_at(self, t: float) -> float:
         """Kinetic energy (J, per metre of width in 2-D) at the last sample at or before ``t`` (nan if none):

@@ -18,15 +18,15 @@ from .neighbours import offset
 # fresh compile (measured; the other cached loops agree bit for bit), so a first run on a new machine and
 # its repeat diverged (demo R/D 0.2694 against 0.2788).  Compiling it in each process costs ~1 s.
 @nb.njit(parallel=True, fastmath=True)
-def velocity_gradient(pos, vel, vol, ncount, nidx, prm, grad):
+def velocity_gradient(pos, vel, vol, first, end, idx, prm, grad):
     """Fill ``grad[i, a, b] = d u_a / d x_b`` for every fluid particle (volumes ``vol``) from its Verlet list."""
     h = prm[P.H]
     alpha = prm[P.ALPHA]
     r2max = 4.0 * h * h
     for i in nb.prange(pos.shape[0]):
         gxx = gxy = gxz = gyx = gyy = gyz = gzx = gzy = gzz = 0.0
-        for q in range(ncount[i]):
-            j = nidx[i, q]
+        for q in range(first[i], end[i]):
+            j = idx[q]
             dx, dy, dz, r2 = offset(pos[i, 0], pos[i, 1], pos[i, 2], pos, j)
             if r2 >= r2max:
                 continue

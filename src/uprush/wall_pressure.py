@@ -33,10 +33,10 @@ from .neighbours import offset
 
 
 @nb.njit(parallel=True, fastmath=True, cache=True)
-def extrapolate(wpos, wacc, pos, rho, p, count, idx, prm, prw, wrho):
+def extrapolate(wpos, wacc, pos, rho, p, first, end, idx, prm, prw, wrho):
     """p_w / rho_w^2 and rho_w of every wall particle into ``prw`` and ``wrho`` (Adami Eq. 27, clamped at p_w >= 0).
 
-    ``count``, ``idx``: the wall-to-fluid Verlet list; ``wacc``: (n_wall, 3) wall accelerations.
+    ``first``, ``end``, ``idx``: the rows of the wall-to-fluid Verlet list; ``wacc``: (n_wall, 3) wall accelerations.
     """
     h = prm[P.H]
     alpha = prm[P.ALPHA]
@@ -50,8 +50,8 @@ def extrapolate(wpos, wacc, pos, rho, p, count, idx, prm, prw, wrho):
         sx = 0.0
         sy = 0.0
         sz = 0.0
-        for q in range(count[k]):
-            j = idx[k, q]
+        for q in range(first[k], end[k]):
+            j = idx[q]
             dx, dy, dz, r2 = offset(wpos[k, 0], wpos[k, 1], wpos[k, 2], pos, j)
             if r2 >= r2max:
                 continue

@@ -278,3 +278,26 @@ def test_resume_of_another_versions_checkpoint_warns(uninterrupted, tmp_path):
     result = CliRunner().invoke(app, ["run", "--resume", str(out), "--no-progress"])
     assert result.exit_code == 0, result.output
     assert "written by uprush 0.4.0, this is" in result.output
+
+
+def test_resume_on_another_thread_count_warns_and_says_so_in_the_summary(uninterrupted, tmp_path):
+    """The rate loop's sums depend on the thread count in the last bits (``pair_sums``): a run begun on 2 threads
+    and resumed on 1 is warned about, and its summary lists both legs and carries the caveat."""
+    import shutil
+
+    import numba
+
+    out = tmp_path / "other-threads"
+    shutil.copytree(uninterrupted, out)
+    (out / "summary.json").unlink()
+    before = numba.get_num_threads()
+    try:
+        result = CliRunner().invoke(app, ["run", "--resume", str(out), "--no-progress", "--threads", "1"])
+    finally:
+        numba.set_num_threads(before)
+    assert result.exit_code == 0, result.output
+    assert "warning: resumed on another numba thread count (2, then 1 threads)" in result.output
+    s = json.loads((out / "summary.json").read_text())
+    assert s["numba_threads"] == [2, 1]
+    assert any("another numba thread count" in c for c in s["caveats"])
+    assert json.loads((uninterrupted / "summary.json").read_text())["numba_threads"] == [2]

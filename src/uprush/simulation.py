@@ -25,6 +25,7 @@ import time
 from pathlib import Path
 from typing import Callable
 
+import numba
 import numpy as np
 
 from . import __version__, checkpoint, diagnostics, droplets, output, profiles
@@ -86,6 +87,7 @@ class Simulation:
         self.rows: list[list] = []
         self.dt0 = None
         self.wall_s = 0.0
+        self.threads = [numba.get_num_threads()]  # numba threads of each leg of the run (resumes append)
         self.dt = 0.0  # the last step taken
         self.next_sample = self.next_snap = model.t
         self.checkpoint_every = checkpoint_every
@@ -227,7 +229,7 @@ class Simulation:
             "body": [self.runup_body.R, self.runup_body.t_R, self.runup_body.x_R, *self.runup_body.last],
             "dt0": self.dt0, "dt": self.dt,
             "ep0": self._ep0, "t_break": self.breaking.t_break, "where": self.breaking.where, "u_since": self._u_since,
-            "next_sample": self.next_sample, "next_snap": self.next_snap, "wall_s": self.wall_s,
+            "next_sample": self.next_sample, "next_snap": self.next_snap, "wall_s": self.wall_s, "threads": self.threads,
             "snapshots": self.snapshots.entries if self.snapshots else [],
             "rows": np.array(self.rows, dtype=np.float64).reshape(len(self.rows), len(self.header)),
             "next_profile": self.next_profile,
@@ -245,6 +247,8 @@ class Simulation:
         self.breaking.where = tuple(d["where"]) if d["where"] is not None else None
         self._u_since = d.get("u_since", 0.0)  # checkpoints before 0.5.6: the sampled u_max alone
         self.next_sample, self.next_snap, self.wall_s = d["next_sample"], d["next_snap"], d["wall_s"]
+        before = [int(k) for k in d.get("threads", [])]  # checkpoints before 0.5.11 did not say
+        self.threads = before + [k for k in self.threads if not before or k != before[-1]]
         if self.snapshots:
             self.snapshots.entries = [tuple(e) for e in d["snapshots"]]
         count = self.header.index("droplets_out_of_band")  # the one integer column: write it as it was written
@@ -271,6 +275,17 @@ class Simulation:
         sim = cls(model, out_dir=out_dir, **kwargs)
         sim.set_state(sim_state)
         return sim
+
+    def thread_caveat(self) -> str | None:
+        """What a resume with another thread count changes, or None: the rate loop's sums depend on the thread
+        count in the last bits (``pair_sums``), so the run is the same physics as an uninterrupted one but not
+        the same bits, and a chaotic quantity such as R/D can land on another realisation (a few per cent)."""
+        if len(set(self.threads)) < 2:
+            return None
+        legs = ", then ".join(str(k) for k in self.threads)
+        return (f"resumed on another numba thread count ({legs} threads): the same physics as an uninterrupted run, "
+                "but its sums differ in the last bits, so R/D and the maxima can land on another realisation of the "
+                "run (a few per cent); resume with the first leg's --threads to continue it bit for bit")
 
     def write_checkpoint(self):
         checkpoint.save(self.out_dir / checkpoint.FILENAME, self.model, self.state(), self.case.to_toml())
@@ -442,7 +457,9 @@ class Simulation:
             "particle_steps_per_s": (m.n_fluid + m.n_wall) * m.steps / self.wall_s if self.wall_s else 0.0,
             "wall_s_per_sim_s": self.wall_s / max(m.t, 1e-300),
             "runup_law_R_over_D": m.resolved.runup_law_R_over_D,
-            "caveats": case_mod.caveats(self.case, m.resolved, end_time=m.t) if status == "completed" else [],
+            "numba_threads": self.threads,
+            "caveats": (case_mod.caveats(self.case, m.resolved, end_time=m.t) if status == "completed" else [])
+            + ([self.thread_caveat()] if self.thread_caveat() else []),
             "resolved": m.resolved.as_dict(),
             "tank": {"l1": m.tank.l1, "l2": m.tank.l2, "width": m.tank.width if m.dim == 3 else None,
                      "height": m.tank.height, "x_toe": m.tank.x_toe, "x_shore": m.tank.x_shore,

@@ -81,7 +81,7 @@ def one_by_one(four, tmp_path_factory):
 @pytest.fixture(scope="module")
 def on_cluster(four, tmp_path_factory):
     out = tmp_path_factory.mktemp("cluster") / "s"
-    proc = _run_study(four, out)
+    proc = _run_study(four, out, "--report")
     log, _ = proc.communicate(timeout=600)
     assert proc.returncode == 0, log
     return out, log
@@ -267,10 +267,14 @@ def test_failing_case_is_recorded_and_does_not_stop_the_study(tmp_path):
 
 
 def test_smoke_study_report(on_cluster):
-    out, _ = on_cluster
+    """`uprush study --report` writes the report after the cases (one command), and `uprush report` writes it again."""
+    out, log = on_cluster
+    assert f"report: {out / 'report' / 'report.md'}" in log
+    first = (out / "report" / "report.md").read_text()
     res = CliRunner().invoke(app, ["report", str(out)])
     assert res.exit_code == 0, res.output
     md = (out / "report" / "report.md").read_text()
+    assert md == first
     assert "Parameter study" in md and "(2-D)" in md
     assert "Cases beyond Table 2" in md and "Grilli S0 = 0.37" in md  # the smoke cases have no paper values
     from uprush import __version__
@@ -301,6 +305,14 @@ def test_bad_study_file_is_refused(tmp_path):
     path.write_text('name = "x"\nbase = "demo"\n[[case]]\nset = { "wave.heigth_ratio" = 0.1 }\n')
     res = CliRunner().invoke(app, ["study", str(path), "--out", str(tmp_path / "o")])
     assert res.exit_code == 2 and "wave.heigth_ratio" in res.output and not (tmp_path / "o").exists()
+
+
+def test_report_without_its_lab_data_is_refused_before_any_work(tmp_path, monkeypatch):
+    """--report on a study whose report needs the laboratory data fails at once, naming the folder looked in."""
+    monkeypatch.setenv("UPRUSH_VALIDATION", str(tmp_path / "nowhere"))
+    res = CliRunner().invoke(app, ["study", "bp4", "--out", str(tmp_path / "o"), "--report"])
+    assert res.exit_code == 2 and "nowhere: no synolakis1987_runup_cot19.85.csv there" in res.output
+    assert not (tmp_path / "o").exists()
 
 
 def test_existing_scheduler(tmp_path, one_by_one, four):

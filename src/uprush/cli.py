@@ -209,10 +209,14 @@ def study(
                                                  "(repeatable, TOML values), e.g. physics.walls=adami; kept in "
                                                  "DIR/study.toml with the study's own [set]"),
     progress: bool = typer.Option(True, help="show the study progress bar"),
+    report: bool = typer.Option(False, "--report", help="then write DIR/report/report.md, as `uprush report DIR`"),
+    validation: Optional[Path] = typer.Option(None, "--validation", help="laboratory data folder for --report "
+                                              "[default: $UPRUSH_VALIDATION, else the nearest shared/validation]"),
 ):
     """Run a study (a base case and the cases to vary) on dask; finished cases are never re-run."""
     from . import study as study_mod
     from . import sweep
+    from . import validation as validation_mod
 
     with _errors():
         if status is not None:
@@ -242,6 +246,14 @@ def study(
         spec = study_mod.with_settings(spec, settings or [])
         plan = study_mod.plan(spec, dim, where)
         study_mod.select(plan, only or [])  # a pattern that matches nothing fails before any work
+        if report:
+            try:
+                lab = validation_mod.find(validation)
+            except FileNotFoundError as err:
+                _fail(2, str(err))
+            if lab is None and spec.kind == "bp4":
+                _fail(2, "--report: the bp4 study's report compares with the laboratory data, and none was found; "
+                         "give --validation PATH (the folder with the Synolakis 1987 files) or set $UPRUSH_VALIDATION")
         out = out or Path("runs") / f"{spec.name}-{dim}d"
         study_mod.claim(out, spec, dim, where)
         typer.echo(f"uprush study {spec.name} ({dim}-D) into {out}")
@@ -253,6 +265,10 @@ def study(
             raise typer.Exit(130) from None
         failed = [r for r in rows if r["status"] == "failed"]
         typer.echo(f"  table: {out / 'table.csv'} ({len(rows)} rows, {len(failed)} failed)")
+        if report:
+            from . import report as report_mod
+
+            typer.echo(f"  report: {report_mod.build(out, validation)}")
         if failed:
             raise typer.Exit(1)
 

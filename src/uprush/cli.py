@@ -70,11 +70,12 @@ def _errors():
 
 
 def _load(case: str, settings: list[str]):
+    """The case with its overrides and its derived numbers, every cross-field problem raised before any work."""
     c = case_mod.apply_overrides(case_mod.load(case), settings or [])
-    resolved = case_mod.resolve(c)  # every cross-field problem, before any work
+    resolved = case_mod.resolve(c)
     for w in case_mod.caveats(c, resolved):
         typer.echo(f"uprush: warning: {w}")
-    return c
+    return c, resolved
 
 
 @app.command()
@@ -103,7 +104,7 @@ def run(
             return
         if case is None:
             _fail(2, "missing CASE: a built-in case name (see `uprush cases`) or a TOML file")
-        c = _load(case, set_)
+        c, _ = _load(case, set_)
         out = out or Path("runs") / c.name
         try:
             rundir.claim(out, c, overwrite)
@@ -321,10 +322,10 @@ def show(
 ):
     """Print the fully resolved case as TOML."""
     with _errors():
-        c = _load(case, set_)
+        c, derived = _load(case, set_)
         typer.echo(c.to_toml())
         if resolved:
-            typer.echo(json.dumps(case_mod.resolve(c).as_dict(), indent=2, default=float))
+            typer.echo(json.dumps(derived.as_dict(), indent=2, default=float))
 
 
 if __name__ == "__main__":

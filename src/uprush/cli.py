@@ -141,8 +141,8 @@ def _resume(out: Path, every, threads, progress):
                    "goes on with this version's code (derived numbers such as c0 and K are recomputed), so it need not "
                    "match an uninterrupted run of either")
     sim = Simulation.resume(out, Model, progress=progress, checkpoint_every=every)
-    if sim.thread_caveat():
-        typer.echo(f"uprush: warning: {sim.thread_caveat()}")
+    if caveat := sim.thread_caveat():
+        typer.echo(f"uprush: warning: {caveat}")
     m = sim.model
     if m.t >= m.resolved.end_time - 1e-12 and rundir.status(out) == "completed":
         _report_finished(out, f"{out} is already complete (t = {m.t:.3f} s)")
@@ -269,7 +269,7 @@ def study(
         if report:
             from . import report as report_mod
 
-            typer.echo(f"  report: {report_mod.build(out, validation)}")
+            typer.echo(f"  report: {report_mod.build(out, lab)}")  # the folder found before the cases ran
         if failed:
             raise typer.Exit(1)
 

@@ -109,6 +109,16 @@ def _clamp(i, n):
     return 0 if i < 0 else (n - 1 if i > n - 1 else i)
 
 
+@nb.njit(inline="always", cache=True)
+def offset(x, y, z, pos, j):
+    """(x, y, z) - pos[j] and its squared length: the pair geometry every loop over a list starts with
+    (with velocities for (x, y, z) and ``pos``, the relative velocity)."""
+    dx = x - pos[j, 0]
+    dy = y - pos[j, 1]
+    dz = z - pos[j, 2]
+    return dx, dy, dz, dx * dx + dy * dy + dz * dz
+
+
 ROWS_PER_REGION = 256  # rows of a list that share one region of its index array
 
 
@@ -172,10 +182,8 @@ def _scan(qpos, tpos, tstart, origin, cell, nx, ny, nz, radius, same, region, fi
                     x1 = _clamp(int(np.floor((xi + ext - origin[0]) * inv)), nx)
                     base = nx * (jy + ny * jz)
                     for j in range(tstart[base + x0], tstart[base + x1 + 1]):
-                        dx = xi - tpos[j, 0]
-                        dy = yi - tpos[j, 1]
-                        dz = zi - tpos[j, 2]
-                        if dx * dx + dy * dy + dz * dz < r2max and not (same and j == i):
+                        r2 = offset(xi, yi, zi, tpos, j)[3]
+                        if r2 < r2max and not (same and j == i):
                             if k < cap:
                                 idx[k] = j
                             k += 1
@@ -216,16 +224,6 @@ def neighbour_list(qpos, tpos, tstart, grid: CellGrid, radius, same, previous: V
         longest = int((end - first).max())
         region = _regions(need, longest)
         idx = np.empty(region[-1], dtype=np.int32)
-
-
-@nb.njit(inline="always", cache=True)
-def offset(x, y, z, pos, j):
-    """(x, y, z) - pos[j] and its squared length: the pair geometry every loop over a list starts with
-    (with velocities for (x, y, z) and ``pos``, the relative velocity)."""
-    dx = x - pos[j, 0]
-    dy = y - pos[j, 1]
-    dz = z - pos[j, 2]
-    return dx, dy, dz, dx * dx + dy * dy + dz * dz
 
 
 @nb.njit(cache=True, parallel=True)

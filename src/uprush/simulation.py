@@ -459,7 +459,7 @@ class Simulation:
             "runup_law_R_over_D": m.resolved.runup_law_R_over_D,
             "numba_threads": self.threads,
             "caveats": (case_mod.caveats(self.case, m.resolved, end_time=m.t) if status == "completed" else [])
-            + ([self.thread_caveat()] if self.thread_caveat() else []),
+            + [c for c in (self.thread_caveat(),) if c],
             "resolved": m.resolved.as_dict(),
             "tank": {"l1": m.tank.l1, "l2": m.tank.l2, "width": m.tank.width if m.dim == 3 else None,
                      "height": m.tank.height, "x_toe": m.tank.x_toe, "x_shore": m.tank.x_shore,

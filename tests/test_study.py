@@ -420,6 +420,34 @@ def test_against_law_divides_by_eq18_per_beach():
     assert report.against_law(rows[2:]) == []
 
 
+def test_2d_against_3d_pairs_the_cases_both_studies_finished():
+    """The report sets each case that a 2-D and a 3-D study of one kind both finished side by side (3-D vs 2-D
+    and each vs the paper, in % of the reference), and puts the finest 3-D level against the 2-D Richardson limit."""
+    from types import SimpleNamespace as NS
+
+    from uprush import report
+
+    def row(label, dx, rd, paper=None, breaking="none"):
+        return dict(label=label, spacing_m=dx, R_over_D=rd, paper_R_over_D=paper, breaking=breaking)
+
+    # 2-D levels on R/D = 0.29 - 0.5 dx^2 (order 2), so the Richardson limit is 0.29
+    conv2 = NS(spec=NS(kind="convergence"), dim=2,
+               done=[row(f"dx{dx:g}", dx, 0.29 - 0.5 * dx**2) for dx in (0.03, 0.02, 0.01)])
+    conv3 = NS(spec=NS(kind="convergence"), dim=3, done=[row("dx0.03", 0.03, 0.3, 0.25), row("dx0.02", 0.02, 0.2784, 0.32)])
+    par2 = NS(spec=NS(kind="parameter"), dim=2, done=[row("HD0.65", 0.02, 1.8, breaking="washback"), row("HD0.3", 0.02, 0.75)])
+    par3 = NS(spec=NS(kind="parameter"), dim=3, done=[row("HD0.65", 0.03, 1.98, breaking="runup")])
+    pairs, limit = report._dimension_pairs([conv2, par2, conv3, par3])
+    assert [(a["label"], b["spacing_m"]) for a, b in pairs] == [("dx0.03", 0.03), ("dx0.02", 0.02), ("HD0.65", 0.03)]
+    assert limit[0] == pytest.approx(0.29, rel=1e-9) and limit[1]["label"] == "dx0.02"
+    md = "\n".join(report.dimensions(pairs, limit))
+    line = next(ln for ln in md.splitlines() if ln.startswith("| dx0.02 "))
+    # 2-D 0.2898; 3-D 0.2784: -3.934 % of it; paper 0.32: 2-D -9.438 %, 3-D -13 %
+    assert "| 0.2898 | 0.02 | 0.2784 | -3.934 | 0.32 | -9.438 | -13 | none / none |" in line
+    assert "| HD0.65 | 0.02 | 1.8 | 0.03 | 1.98 | 10 | – | – | – | washback / runup |" in md
+    assert "R/D(Δ → 0) = 0.2900" in md and "(Δ = 0.02 m, R/D 0.2784) is -4.00 % from it" in md
+    assert report.dimensions(*report._dimension_pairs([conv2, par2])) == []  # no 3-D study: no section
+
+
 def test_power_fit_recovers_a_power_law():
     """Eq. 22's form fitted to R/D = 3.149 (H/D)^0.51 (the paper's Eq. 22) gives its coefficient and exponent
     to 1e-10."""

@@ -14,7 +14,8 @@ Per study kind (see ``study``):
 * ``bp4`` — run-up vs the laboratory data and free-surface profiles vs the lab at
   each t*, with the RMS error.
 
-Every figure title says 2-D or 3-D.  Fig. 2 (paddle) is taken from a finished case.
+Every figure title says 2-D or 3-D.  Fig. 2 (paddle) is taken from a finished case.  Where the folder holds
+a 2-D and a 3-D study of one kind, the cases both finished are set side by side (``dimensions``).
 """
 
 from __future__ import annotations
@@ -571,6 +572,54 @@ def _profiles(s, r, prof: Path, labp, out) -> str:
 SECTIONS = {"convergence": convergence, "parameter": parameter, "viscosity": viscosity, "bp4": bp4}
 
 
+def dimensions(pairs, limit=None) -> list[str]:
+    """2-D against 3-D: ``pairs`` of finished (2-D row, 3-D row) of one case (the same label in a 2-D and a 3-D
+    study of the same kind); ``limit``: the 2-D convergence study's Richardson R/D(Δ → 0) and the finest 3-D
+    level's row, if there are both.
+
+    The tank's side walls act on the flow only through the laminar ν (MK walls are frictionless), so a
+    plane wave in the 3-D tank is the 2-D one: their difference is a discretisation error (the third
+    dimension's kernel sums and wall particles), not physics.  Markdown lines (none without pairs).
+    """
+    if not pairs:
+        return []
+    table = [[r3["label"], r2["spacing_m"], r2["R_over_D"], r3["spacing_m"], r3["R_over_D"],
+              _rel(r3["R_over_D"], r2["R_over_D"]), r3.get("paper_R_over_D"), _rel(r2["R_over_D"], r3.get("paper_R_over_D")),
+              _rel(r3["R_over_D"], r3.get("paper_R_over_D")), f"{r2['breaking']} / {r3['breaking']}"] for r2, r3 in pairs]
+    md = ["## 2-D against 3-D", "",
+          "The cases that both a 2-D and a 3-D study of the same kind finished. The side walls act on the flow only "
+          "through the laminar viscosity (Monaghan-Kajtar walls are frictionless), so a plane wave in the 3-D tank is "
+          "the 2-D wave: the difference of the two is a discretisation error of the third dimension, not physics; the "
+          "paper's values are 3-D.", "",
+          _md_table(["case", "Δ 2-D (m)", "R/D 2-D", "Δ 3-D (m)", "R/D 3-D", "3-D vs 2-D %", "paper R/D",
+                     "2-D vs paper %", "3-D vs paper %", "breaking 2-D / 3-D"], table)]
+    if limit:
+        value, finest = limit
+        md += ["", f"The 2-D convergence study extrapolates to R/D(Δ → 0) = {value:.4f} (Richardson); the finest 3-D "
+               f"level (Δ = {finest['spacing_m']:g} m, R/D {finest['R_over_D']:.4f}) is "
+               f"{_rel(finest['R_over_D'], value):+.2f} % from it."]
+    return md
+
+
+def _dimension_pairs(studies):
+    """(2-D row, 3-D row) pairs of the finished cases that a 2-D and a 3-D study of one kind share, in the
+    3-D study's order; and (the 2-D convergence study's Richardson value, its finest 3-D level) or None."""
+    by_kind: dict[str, dict[int, _Study]] = {}
+    for s in studies:
+        by_kind.setdefault(s.spec.kind, {})[s.dim] = s
+    pairs, limit = [], None
+    for kind, dims in by_kind.items():
+        if 2 not in dims or 3 not in dims:
+            continue
+        two = {r["label"]: r for r in dims[2].done}
+        pairs += [(two[r["label"]], r) for r in dims[3].done if r["label"] in two]
+        if kind == "convergence" and dims[3].done:
+            ext = richardson.extrapolate([r["spacing_m"] for r in dims[2].done], [r["R_over_D"] for r in dims[2].done])
+            if ext:
+                limit = ext.value, min(dims[3].done, key=lambda r: r["spacing_m"])
+    return pairs, limit
+
+
 def build(d: Path, validation_path: str | Path | None = None) -> Path:
     """Write ``d/report/report.md`` (and its figures); return its path."""
     d = Path(d)
@@ -584,8 +633,10 @@ def build(d: Path, validation_path: str | Path | None = None) -> Path:
           f"uprush {__version__}, commit `{output.git_commit()}`, {datetime.date.today().isoformat()}. "
           f"Validation data: `{vfolder if vfolder else 'not found'}`.", ""]
     paddle = None
+    studies = []
     for sd in dirs:
         s = _Study(sd)
+        studies.append(s)
         section = SECTIONS.get(s.spec.kind)
         md += [section(s, out, vfolder) if section else f"## {s.spec.name} ({s.tag})\n\n{s.status_line()}", ""]
         if paddle is None and s.done:  # the paper's Fig. 2 case: H/D = 0.1, D = 0.4 m, or the nearest
@@ -596,6 +647,7 @@ def build(d: Path, validation_path: str | Path | None = None) -> Path:
                 shutil.copyfile(src, out / paddle)
                 md += ["## Paddle motion (Fig. 2)", "", f"Case `{r['label']}` of `{s.spec.name}` ({s.tag}):",
                        "", f"![paddle]({paddle})", ""]
+    md += dimensions(*_dimension_pairs(studies))
     path = out / "report.md"
     output.atomic_write_text(path, "\n".join(md) + "\n")
     return path

@@ -105,6 +105,40 @@ def test_rerun_skips_finished_cases_and_status_shows_them(four, on_cluster):
     assert res.exit_code == 0 and "4 done, 0 running, 0 failed, 0 pending" in res.output
 
 
+def test_forecast_times_the_pending_cases_by_the_finished_ones(four, on_cluster, tmp_path):
+    """--forecast runs nothing: a finished case shows the wall time it took, a pending one its cost
+    (``study.estimated_cost``) over the median rate (cost per wall second) of the finished ones, and the
+    study the longest-first schedule of those on the workers; with no finished case it says how to get one."""
+    import shutil
+
+    from uprush import forecast
+
+    out, _ = on_cluster
+    part = tmp_path / "part"
+    shutil.copytree(out, part)
+    spec, where = study.load(four)
+    plan = study.plan(spec, 2, where)
+    gone = plan.cases[:2]
+    for p in gone:
+        shutil.rmtree(study.case_dir(part, p))
+    kept = [(json.loads((study.case_dir(part, p) / "summary.json").read_text())["wall_s"], p) for p in plan.cases[2:]]
+    rate = np.median([study.estimated_cost(p.case) / w for w, p in kept])
+    left = [study.estimated_cost(p.case) / rate for p in gone]
+    stamps = {p: p.stat().st_mtime_ns for p in part.rglob("*")}
+    res = CliRunner().invoke(app, ["study", str(four), "--out", str(part), "--forecast", "--workers", "1"])
+    assert res.exit_code == 0, res.output
+    assert stamps == {p: p.stat().st_mtime_ns for p in part.rglob("*")}  # nothing ran, nothing written
+    assert res.output.count("(ran)") == 2 and "the 2 finished case(s)" in res.output
+    assert f"{rate / 1e6:.3g} M per wall second" in res.output
+    assert f"to run: {forecast._hours(sum(left))} of case time, {forecast._hours(sum(left))} on 1 worker(s)" in res.output
+    assert forecast.makespan(left, 2) == pytest.approx(max(left))
+    assert forecast.makespan([5, 4, 3, 3, 3], 2) == 10  # longest first: (5, 3), (4, 3, 3)
+
+    res = CliRunner().invoke(app, ["study", str(four), "--out", str(tmp_path / "new"), "--forecast"])
+    assert res.exit_code == 0 and "no finished case" in res.output and "--only LABEL" in res.output
+    assert not (tmp_path / "new").exists()
+
+
 def test_results_of_an_older_version_are_found_by_their_case(four, on_cluster, tmp_path):
     """A case directory named by another key (an older uprush hashed the case without the fields added
     since) holding the same resolved case is found by content: the re-run skips it and the table keeps it."""

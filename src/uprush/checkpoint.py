@@ -91,6 +91,15 @@ def _attribute(path: Path, name: str) -> str:
         raise CheckpointError(f"{path}: not a readable uprush checkpoint ({err})") from None
 
 
+def time_of(path: Path) -> float | None:
+    """The simulated time a checkpoint was taken at; None if there is no readable checkpoint."""
+    try:
+        with h5py.File(path, "r") as f:
+            return float(f["model"].attrs["t"])
+    except (OSError, KeyError):
+        return None
+
+
 def written_by(path: Path) -> str:
     """The uprush version that wrote a checkpoint."""
     return _attribute(path, "uprush")

@@ -210,6 +210,8 @@ def study(
                                                  "(repeatable, TOML values), e.g. physics.walls=adami; kept in "
                                                  "DIR/study.toml with the study's own [set]"),
     progress: bool = typer.Option(True, help="show the study progress bar"),
+    forecast: bool = typer.Option(False, "--forecast", help="print each chosen case's size and, timed by the "
+                                  "finished cases of DIR, its wall time and the study's; run nothing"),
     report: bool = typer.Option(False, "--report", help="then write DIR/report/report.md, as `uprush report DIR`"),
     validation: Optional[Path] = typer.Option(None, "--validation", help="laboratory data folder for --report "
                                               "[default: $UPRUSH_VALIDATION, else the nearest shared/validation]"),
@@ -246,7 +248,15 @@ def study(
         spec, where = study_mod.load(name)
         spec = study_mod.with_settings(spec, settings or [])
         plan = study_mod.plan(spec, dim, where)
-        study_mod.select(plan, only or [])  # a pattern that matches nothing fails before any work
+        chosen = study_mod.select(plan, only or [])  # a pattern that matches nothing fails before any work
+        out = out or Path("runs") / f"{spec.name}-{dim}d"
+        if forecast:
+            from . import forecast as forecast_mod
+
+            workers_ = sweep.local_workers(opts) if not (cluster or scheduler) else (workers or 1)
+            for line in forecast_mod.lines(spec.name, out, plan, chosen, workers_):
+                typer.echo(line)
+            return
         if report:
             try:
                 lab = validation_mod.find(validation)
@@ -255,7 +265,6 @@ def study(
             if lab is None and spec.kind == "bp4":
                 _fail(2, "--report: the bp4 study's report compares with the laboratory data, and none was found; "
                          "give --validation PATH (the folder with the Synolakis 1987 files) or set $UPRUSH_VALIDATION")
-        out = out or Path("runs") / f"{spec.name}-{dim}d"
         study_mod.claim(out, spec, dim, where)
         typer.echo(f"uprush study {spec.name} ({dim}-D) into {out}")
         signal.signal(signal.SIGTERM, signal.default_int_handler)  # a batch system's TERM stops it like Ctrl-C

@@ -269,15 +269,21 @@ def _stored_by_content(cases: str, mtime_ns: int) -> dict[str, Path]:
     return found
 
 
-def estimated_cost(c: case_mod.Case) -> float:
-    """Particle-steps a case will take, roughly: fluid particles (still water over the flat section and
-    the beach) times steps (end time over the acoustic time step CFL h / (c0 + u_ref)).  A study starts
-    its costliest cases first, so the last case to finish is not the largest one started last."""
+def estimated_size(c: case_mod.Case) -> tuple[float, float]:
+    """(fluid particles, steps) of a case, roughly: the still water over the flat section and the beach,
+    and the end time over the acoustic time step CFL h / (c0 + u_ref)."""
     r = case_mod.resolve(c)
     D, dx = c.tank.depth, c.particles.spacing
     area = D * r.l1 + 0.5 * D * D / math.tan(math.radians(c.tank.beach_angle_deg))
     particles = area / dx**2 if c.dim == 2 else area * c.tank.width / dx**3
-    return particles * r.end_time * (r.c0 + r.u_ref) / (c.time.cfl * r.h)
+    return particles, r.end_time * (r.c0 + r.u_ref) / (c.time.cfl * r.h)
+
+
+def estimated_cost(c: case_mod.Case) -> float:
+    """Particle-steps a case will take, roughly (``estimated_size``).  A study starts its costliest cases
+    first, so the last case to finish is not the largest one started last; ``forecast`` turns it into wall time."""
+    particles, steps = estimated_size(c)
+    return particles * steps
 
 
 def case_status(d: Path) -> str:

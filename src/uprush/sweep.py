@@ -236,11 +236,5 @@ def status_lines(out: Path) -> list[str]:
 
 
 def _checkpoint_time(d: Path) -> str:
-    try:
-        import h5py
-
-        with h5py.File(d / checkpoint.FILENAME, "r") as f:
-            t = float(f["model"].attrs["t"])
-        return f"checkpoint at t = {t:.3f} s"
-    except (OSError, KeyError):
-        return "started, no checkpoint yet"
+    t = checkpoint.time_of(d / checkpoint.FILENAME)
+    return "started, no checkpoint yet" if t is None else f"checkpoint at t = {t:.3f} s"

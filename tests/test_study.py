@@ -138,6 +138,13 @@ def test_forecast_times_the_pending_cases_by_the_finished_ones(four, on_cluster,
     assert res.exit_code == 0 and "no finished case" in res.output and "--only LABEL" in res.output
     assert not (tmp_path / "new").exists()
 
+    # the study itself says the same before it runs the two cases (2 workers: one case each)
+    proc = _run_study(four, part)
+    log, _ = proc.communicate(timeout=600)
+    assert proc.returncode == 0, log
+    assert f"forecast: {forecast._hours(max(left))} on 2 worker(s) ({forecast._hours(sum(left))} of case time, " \
+           "timed by the 2 finished case(s))" in log
+
 
 def test_results_of_an_older_version_are_found_by_their_case(four, on_cluster, tmp_path):
     """A case directory named by another key (an older uprush hashed the case without the fields added

@@ -253,8 +253,7 @@ def study(
         if forecast:
             from . import forecast as forecast_mod
 
-            workers_ = sweep.local_workers(opts) if not (cluster or scheduler) else (workers or 1)
-            for line in forecast_mod.lines(spec.name, out, plan, chosen, workers_):
+            for line in forecast_mod.lines(spec.name, out, plan, chosen, sweep.workers_of(opts)):
                 typer.echo(line)
             return
         if report:

@@ -44,12 +44,35 @@ def _hours(s: float) -> str:
     return f"{s / 3600:.1f} h" if s >= 5400 else f"{s / 60:.0f} min"
 
 
+def _todo(out: Path, p: study_mod.PlannedCase, status: str) -> float:
+    """The fraction of a case still to run: 1, or what its checkpoint leaves of an interrupted one."""
+    if status != "running":
+        return 1.0
+    t = checkpoint.time_of(study_mod.case_dir(out, p) / checkpoint.FILENAME)
+    return 1.0 - (t or 0.0) / case_mod.resolve(p.case).end_time
+
+
+def _store(out: Path, plan: study_mod.Plan):
+    rows = {p.key: study_mod.row(p, study_mod.case_dir(out, p)) for p in plan.cases}
+    return rows, rate([(rows[p.key], p.case) for p in plan.cases])
+
+
+def eta(out: Path, plan: study_mod.Plan, todo: list[study_mod.PlannedCase], workers: int) -> str | None:
+    """One line for a study about to run the unfinished cases ``todo``: their case time and the study's
+    wall time, timed by the store's finished cases; None if none has finished."""
+    rows, calib = _store(Path(out), plan)
+    if not calib or not todo:
+        return None
+    left = [_todo(Path(out), p, rows[p.key]["status"]) * study_mod.estimated_cost(p.case) / calib[0] for p in todo]
+    return (f"forecast: {_hours(makespan(left, workers))} on {workers} worker(s) ({_hours(sum(left))} of case time, "
+            f"timed by the {calib[1]} finished case(s))")
+
+
 def lines(name: str, out: Path, plan: study_mod.Plan, chosen: list[study_mod.PlannedCase], workers: int) -> list[str]:
     """The forecast of the ``chosen`` cases of study ``name``'s ``plan`` for the store at ``out`` (it may not
     exist yet), in words."""
     out = Path(out)
-    rows = {p.key: study_mod.row(p, study_mod.case_dir(out, p)) for p in plan.cases}
-    calib = rate([(rows[p.key], p.case) for p in plan.cases])
+    rows, calib = _store(out, plan)
     table, left = [], []
     for p in chosen:
         r = rows[p.key]
@@ -58,10 +81,7 @@ def lines(name: str, out: Path, plan: study_mod.Plan, chosen: list[study_mod.Pla
         if r["status"] == "done":
             wall = f"{_hours(r['wall_s'])} (ran)"
         elif calib:
-            todo = 1.0
-            if r["status"] == "running":
-                t = checkpoint.time_of(study_mod.case_dir(out, p) / checkpoint.FILENAME)
-                todo = 1.0 - (t or 0.0) / case_mod.resolve(p.case).end_time
+            todo = _todo(out, p, r["status"])
             left.append(todo * cost / calib[0])
             wall = _hours(left[-1]) + (" left" if todo < 1.0 else "")
         else:

@@ -22,7 +22,7 @@ import traceback
 from dataclasses import dataclass
 from pathlib import Path
 
-from . import checkpoint, output, rundir
+from . import checkpoint, forecast, output, rundir
 from . import study as study_mod
 
 #: what a worker reports back (the full summary is in the case directory)
@@ -98,6 +98,11 @@ def local_workers(opts: ClusterOptions) -> int:
     return opts.workers or max(1, cores // max(1, opts.threads))
 
 
+def workers_of(opts: ClusterOptions) -> int:
+    """How many cases run at once: the local workers, else the batch jobs or workers asked for (default 1)."""
+    return local_workers(opts) if not (opts.cluster or opts.scheduler) else opts.workers or 1
+
+
 def jobqueue_cluster(opts: ClusterOptions):
     """A dask-jobqueue cluster: one single-process worker per job, running one case at a time."""
     try:
@@ -149,6 +154,9 @@ def run(out: Path, plan: study_mod.Plan, opts: ClusterOptions, checkpoint_every:
     picked = f", {len(chosen)} chosen by --only" if only else ""
     log(f"study: {len(planned)} case(s){picked}, {len(chosen) - len(todo)} done already, {len(todo)} to run")
     if todo:
+        eta = forecast.eta(out, plan, todo, workers_of(opts))
+        if eta:
+            log(f"  {eta}")
         client, what = client_for(opts)
         log(f"  running on {what}; dashboard: {client.dashboard_link or 'off'}")
         client.run(_ignore_sigint)  # Ctrl-C stops the study here, not the cases mid-write on the workers

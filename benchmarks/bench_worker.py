@@ -63,8 +63,9 @@ def main():
                     plain.get(0) if plain.ready() else worker.result()
                 time.sleep(0.5)  # both build their tank and compile; then the plain process steps first
             token.write_text("plain")
-            tp, n, _ = plain.get()
-            tw, _, env = worker.result()
+            timeout = 60 + 10 * a.steps  # a side that fails after its first turn leaves the other waiting for ever
+            tp, n, _ = plain.get(timeout)
+            tw, _, env = worker.result(timeout)
     tp, tw = np.array(tp), np.array(tw)
     for label, t in (("plain process", tp), ("dask worker", tw)):
         print(f"{label:14s} {np.median(t) * 1e3:7.1f} ms/step  {n / np.median(t) / 1e6:5.2f} M particle-steps/s")

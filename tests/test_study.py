@@ -108,7 +108,9 @@ def test_rerun_skips_finished_cases_and_status_shows_them(four, on_cluster):
 def test_forecast_times_the_pending_cases_by_the_finished_ones(four, on_cluster, tmp_path):
     """--forecast runs nothing: a finished case shows the wall time it took, a pending one its cost
     (``study.estimated_cost``) over the median rate (cost per wall second) of the finished ones, and the
-    study the longest-first schedule of those on the workers; with no finished case it says how to get one."""
+    study the longest-first schedule of those on the workers; with no finished case it says how to get one.
+    The study logs the same total before it runs the cases."""
+    import os
     import shutil
 
     from uprush import forecast
@@ -118,32 +120,56 @@ def test_forecast_times_the_pending_cases_by_the_finished_ones(four, on_cluster,
     shutil.copytree(out, part)
     spec, where = study.load(four)
     plan = study.plan(spec, 2, where)
-    gone = plan.cases[:2]
+    *gone, kept = plan.cases  # three to run, timed by the one left
     for p in gone:
         shutil.rmtree(study.case_dir(part, p))
-    kept = [(json.loads((study.case_dir(part, p) / "summary.json").read_text())["wall_s"], p) for p in plan.cases[2:]]
-    rate = np.median([study.estimated_cost(p.case) / w for w, p in kept])
-    left = [study.estimated_cost(p.case) / rate for p in gone]
+    rate = study.estimated_cost(kept.case) / json.loads((study.case_dir(part, kept) / "summary.json").read_text())["wall_s"]
+    a, b, c = sorted((study.estimated_cost(p.case) / rate for p in gone), reverse=True)
     stamps = {p: p.stat().st_mtime_ns for p in part.rglob("*")}
     res = CliRunner().invoke(app, ["study", str(four), "--out", str(part), "--forecast", "--workers", "1"])
     assert res.exit_code == 0, res.output
     assert stamps == {p: p.stat().st_mtime_ns for p in part.rglob("*")}  # nothing ran, nothing written
-    assert res.output.count("(ran)") == 2 and "the 2 finished case(s)" in res.output
-    assert f"{rate / 1e6:.3g} M per wall second" in res.output
-    assert f"to run: {forecast._hours(sum(left))} of case time, {forecast._hours(sum(left))} on 1 worker(s)" in res.output
-    assert forecast.makespan(left, 2) == pytest.approx(max(left))
-    assert forecast.makespan([5, 4, 3, 3, 3], 2) == 10  # longest first: (5, 3), (4, 3, 3)
+    assert res.output.count("(ran)") == 1 and res.output.count("pending ") == 3
+    assert f"the 1 finished case(s) of {part} ran {rate / 1e6:.3g} M estimated fluid particle-steps" in res.output
+    h = forecast._hours
+    assert f"to run: {h(a + b + c)} on 1 worker(s) ({h(a + b + c)} of case time, timed by the 1 finished" in res.output
 
     res = CliRunner().invoke(app, ["study", str(four), "--out", str(tmp_path / "new"), "--forecast"])
     assert res.exit_code == 0 and "no finished case" in res.output and "--only LABEL" in res.output
     assert not (tmp_path / "new").exists()
+    res = CliRunner().invoke(app, ["study", "bp4", "--out", str(part), "--forecast"])  # another study's store
+    assert res.exit_code == 2 and "holds the 2-D study" in res.output
 
-    # the study itself says the same before it runs the two cases (2 workers: one case each)
-    proc = _run_study(four, part)
+    proc = _run_study(four, part)  # 2 workers of 1 thread: the longest case alone, the other two one after the other
     log, _ = proc.communicate(timeout=600)
     assert proc.returncode == 0, log
-    assert f"forecast: {forecast._hours(max(left))} on 2 worker(s) ({forecast._hours(sum(left))} of case time, " \
-           "timed by the 2 finished case(s))" in log
+    w = min(2, os.cpu_count() or 1)
+    assert f"forecast: {h(max(a, b + c) if w == 2 else a + b + c)} on {w} worker(s) ({h(a + b + c)} of case time" in log
+
+
+def test_forecast_schedule_threads_and_interrupted_cases(four, tmp_path):
+    """The schedule hands durations out in the order given, each to the worker that frees first; the rate leaves
+    out cases run with another thread count; an interrupted case needs what its checkpoint leaves."""
+    import h5py
+
+    from uprush import case as case_mod
+    from uprush import checkpoint, forecast
+
+    assert forecast.makespan([5, 4, 3, 3, 3], 2) == 10  # (5, 3), (4, 3, 3)
+    assert forecast.makespan([1, 1, 4], 2) == 5 and forecast.makespan([4, 1, 1], 2) == 4  # the order matters
+    spec, where = study.load(four)
+    p = study.plan(spec, 2, where).cases[0]
+    cost = study.estimated_cost(p.case)
+    rows = [({"status": "done", "wall_s": cost / r, "threads": t}, p.case) for r, t in ((1.0, 1), (3.0, 2), (2.0, None))]
+    assert forecast.rate(rows) == (2.0, 3)
+    assert forecast.rate(rows, threads=1) == (1.5, 2)  # the case of 2 threads left out; None: not recorded
+    d = study.case_dir(tmp_path, p)
+    d.mkdir(parents=True)
+    with h5py.File(d / checkpoint.FILENAME, "w") as f:
+        f.create_group("model").attrs["t"] = 0.25 * case_mod.resolve(p.case).end_time
+    assert checkpoint.time_of(d / checkpoint.FILENAME) == pytest.approx(0.25 * case_mod.resolve(p.case).end_time)
+    assert forecast._left(tmp_path, p, "running") == pytest.approx(0.75)
+    assert forecast._left(tmp_path, p, "pending") == 1.0
 
 
 def test_results_of_an_older_version_are_found_by_their_case(four, on_cluster, tmp_path):
@@ -462,22 +488,31 @@ def test_against_law_divides_by_eq18_per_beach():
 
 
 def test_2d_against_3d_pairs_the_cases_both_studies_finished():
-    """The report sets each case that a 2-D and a 3-D study of one kind both finished side by side (3-D vs 2-D
-    and each vs the paper, in % of the reference), and puts the finest 3-D level against the 2-D Richardson limit."""
+    """The report sets each case that a 2-D and a 3-D study of one kind both finished with the same physics side
+    by side (3-D vs 2-D and each vs the paper, in % of the reference), and puts the finest 3-D level against the
+    2-D Richardson limit; a case whose physics differs (here: the wall model) is left out."""
     from types import SimpleNamespace as NS
 
+    from uprush import case as case_mod
     from uprush import report
+
+    base = case_mod.load("paper-nonbreaking")
+
+    def study_of(kind, dim, rows, overrides=()):
+        cases = {r["label"]: case_mod.apply_overrides(base, [f"dim={dim}", f"particles.spacing={r['spacing_m']}",
+                                                             *overrides]) for r in rows}
+        return NS(spec=NS(kind=kind), dim=dim, done=rows, case_of=lambda r: NS(case=cases[r["label"]]))
 
     def row(label, dx, rd, paper=None, breaking="none"):
         return dict(label=label, spacing_m=dx, R_over_D=rd, paper_R_over_D=paper, breaking=breaking)
 
     # 2-D levels on R/D = 0.29 - 0.5 dx^2 (order 2), so the Richardson limit is 0.29
-    conv2 = NS(spec=NS(kind="convergence"), dim=2,
-               done=[row(f"dx{dx:g}", dx, 0.29 - 0.5 * dx**2) for dx in (0.03, 0.02, 0.01)])
-    conv3 = NS(spec=NS(kind="convergence"), dim=3, done=[row("dx0.03", 0.03, 0.3, 0.25), row("dx0.02", 0.02, 0.2784, 0.32)])
-    par2 = NS(spec=NS(kind="parameter"), dim=2, done=[row("HD0.65", 0.02, 1.8, breaking="washback"), row("HD0.3", 0.02, 0.75)])
-    par3 = NS(spec=NS(kind="parameter"), dim=3, done=[row("HD0.65", 0.03, 1.98, breaking="runup")])
-    pairs, limit = report._dimension_pairs([conv2, par2, conv3, par3])
+    conv2 = study_of("convergence", 2, [row(f"dx{dx:g}", dx, 0.29 - 0.5 * dx**2) for dx in (0.03, 0.02, 0.01)])
+    conv3 = study_of("convergence", 3, [row("dx0.03", 0.03, 0.3, 0.25), row("dx0.02", 0.02, 0.2784, 0.32)])
+    par2 = study_of("parameter", 2, [row("HD0.65", 0.02, 1.8, breaking="washback"), row("HD0.3", 0.02, 0.75)])
+    par3 = study_of("parameter", 3, [row("HD0.65", 0.03, 1.98, breaking="runup")])
+    adami3 = study_of("parameter", 3, [row("HD0.3", 0.03, 0.8)], ['physics.walls="adami"'])
+    pairs, limit = report._dimension_pairs([conv2, par2, conv3, par3, adami3])
     assert [(a["label"], b["spacing_m"]) for a, b in pairs] == [("dx0.03", 0.03), ("dx0.02", 0.02), ("HD0.65", 0.03)]
     assert limit[0] == pytest.approx(0.29, rel=1e-9) and limit[1]["label"] == "dx0.02"
     md = "\n".join(report.dimensions(pairs, limit))

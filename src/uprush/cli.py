@@ -253,7 +253,9 @@ def study(
         if forecast:
             from . import forecast as forecast_mod
 
-            for line in forecast_mod.lines(spec.name, out, plan, chosen, sweep.workers_of(opts)):
+            study_mod.check_store(out, spec, dim)  # what the study would refuse, the forecast refuses
+            f = forecast_mod.Forecast(out, plan, chosen, threads)
+            for line in f.lines(spec.name, None if scheduler else sweep.concurrency(opts)):
                 typer.echo(line)
             return
         if report:

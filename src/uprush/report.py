@@ -151,6 +151,11 @@ def _regime_ok(r):
 
 # -- convergence -------------------------------------------------------------
 
+def _richardson(rows):
+    """Richardson extrapolation of R/D over the spacings of finished convergence rows (``richardson``)."""
+    return richardson.extrapolate([r["spacing_m"] for r in rows], [r["R_over_D"] for r in rows])
+
+
 def convergence(s: _Study, out: Path, vfolder) -> str:
     rows = sorted(s.done, key=lambda r: -r["spacing_m"])
     md = [f"## Convergence (Table 1), {s.tag}", "", s.status_line(), ""]
@@ -180,7 +185,7 @@ def convergence(s: _Study, out: Path, vfolder) -> str:
                f"(Δ = {rows[-2]['spacing_m']:g} and {rows[-1]['spacing_m']:g} m; acceptance < 3 %). Wall time is this "
                "run's machine, the paper's a Tesla M2075 GPU; particle counts include wall particles.", "", REST_NOTE, "",
                BODY_NOTE]
-    ext = richardson.extrapolate([r["spacing_m"] for r in rows], [r["R_over_D"] for r in rows])
+    ext = _richardson(rows)
     if len(rows) >= 3:
         md += ["", (f"Richardson extrapolation of the three finest levels (Celik et al. 2008): apparent order "
                     f"**p = {ext.order:.2f}**, R/D(Δ → 0) = **{ext.value:.4f}**, grid convergence index of the finest "
@@ -573,13 +578,12 @@ SECTIONS = {"convergence": convergence, "parameter": parameter, "viscosity": vis
 
 
 def dimensions(pairs, limit=None) -> list[str]:
-    """2-D against 3-D: ``pairs`` of finished (2-D row, 3-D row) of one case (the same label in a 2-D and a 3-D
-    study of the same kind); ``limit``: the 2-D convergence study's Richardson R/D(Δ → 0) and the finest 3-D
-    level's row, if there are both.
+    """2-D against 3-D: ``pairs`` of finished (2-D row, 3-D row) of one case (``_dimension_pairs``); ``limit``:
+    the 2-D convergence study's Richardson R/D(Δ → 0) and the finest 3-D level's row, if there are both.
 
     The tank's side walls act on the flow only through the laminar ν (MK walls are frictionless), so a
-    plane wave in the 3-D tank is the 2-D one: their difference is a discretisation error (the third
-    dimension's kernel sums and wall particles), not physics.  Markdown lines (none without pairs).
+    plane wave in the 3-D tank is the 2-D one: their difference is a discretisation error (Δ, and the
+    third dimension's kernel sums and wall particles), not physics.  Markdown lines (none without pairs).
     """
     if not pairs:
         return []
@@ -587,10 +591,11 @@ def dimensions(pairs, limit=None) -> list[str]:
               _rel(r3["R_over_D"], r2["R_over_D"]), r3.get("paper_R_over_D"), _rel(r2["R_over_D"], r3.get("paper_R_over_D")),
               _rel(r3["R_over_D"], r3.get("paper_R_over_D")), f"{r2['breaking']} / {r3['breaking']}"] for r2, r3 in pairs]
     md = ["## 2-D against 3-D", "",
-          "The cases that both a 2-D and a 3-D study of the same kind finished. The side walls act on the flow only "
-          "through the laminar viscosity (Monaghan-Kajtar walls are frictionless), so a plane wave in the 3-D tank is "
-          "the 2-D wave: the difference of the two is a discretisation error of the third dimension, not physics; the "
-          "paper's values are 3-D.", "",
+          "The cases that a 2-D and a 3-D study of the same kind both finished, with the same physics but for the "
+          "dimension, the particle spacing and the tank width. The side walls act on the flow only through the "
+          "laminar viscosity (Monaghan-Kajtar walls are frictionless), so a plane wave in the 3-D tank is the 2-D "
+          "wave: the difference of the two is a discretisation error (of Δ where the two differ, and of the third "
+          "dimension), not physics; the paper's values are 3-D.", "",
           _md_table(["case", "Δ 2-D (m)", "R/D 2-D", "Δ 3-D (m)", "R/D 3-D", "3-D vs 2-D %", "paper R/D",
                      "2-D vs paper %", "3-D vs paper %", "breaking 2-D / 3-D"], table)]
     if limit:
@@ -601,22 +606,35 @@ def dimensions(pairs, limit=None) -> list[str]:
     return md
 
 
+def _but_dimension(c: case_mod.Case) -> dict:
+    """A case's fields less those a 2-D and a 3-D run of it may differ in (name, dimension, spacing, width)
+    and those that change no result (how often particle snapshots are written)."""
+    d = c.model_dump(mode="json")
+    for key in ("name", "dim"):
+        d.pop(key)
+    d["particles"].pop("spacing")
+    d["tank"].pop("width")
+    d["output"].pop("snapshot_interval")
+    return d
+
+
 def _dimension_pairs(studies):
-    """(2-D row, 3-D row) pairs of the finished cases that a 2-D and a 3-D study of one kind share, in the
-    3-D study's order; and (the 2-D convergence study's Richardson value, its finest 3-D level) or None."""
-    by_kind: dict[str, dict[int, _Study]] = {}
+    """(2-D row, 3-D row) pairs of the finished cases of the same label and physics (``_but_dimension``) in a
+    2-D and a 3-D study of one kind, in the 3-D studies' order; and (the 2-D convergence study's Richardson
+    value, its finest 3-D level) or None."""
+    by_kind: dict[str, dict[int, list[_Study]]] = {}
     for s in studies:
-        by_kind.setdefault(s.spec.kind, {})[s.dim] = s
+        by_kind.setdefault(s.spec.kind, {}).setdefault(s.dim, []).append(s)
     pairs, limit = [], None
     for kind, dims in by_kind.items():
-        if 2 not in dims or 3 not in dims:
-            continue
-        two = {r["label"]: r for r in dims[2].done}
-        pairs += [(two[r["label"]], r) for r in dims[3].done if r["label"] in two]
-        if kind == "convergence" and dims[3].done:
-            ext = richardson.extrapolate([r["spacing_m"] for r in dims[2].done], [r["R_over_D"] for r in dims[2].done])
-            if ext:
-                limit = ext.value, min(dims[3].done, key=lambda r: r["spacing_m"])
+        for s3 in dims.get(3, []):
+            for s2 in dims.get(2, []):
+                two = {r["label"]: r for r in s2.done}
+                pairs += [(two[r["label"]], r) for r in s3.done if r["label"] in two
+                          and _but_dimension(s2.case_of(two[r["label"]]).case) == _but_dimension(s3.case_of(r).case)]
+                ext = _richardson(s2.done) if kind == "convergence" and s3.done else None
+                if ext and limit is None:
+                    limit = ext.value, min(s3.done, key=lambda r: r["spacing_m"])
     return pairs, limit
 
 

@@ -294,6 +294,18 @@ def case_status(d: Path) -> str:
     return {"completed": "done", "failed": "failed", None: "pending"}.get(st, "running")
 
 
+def check_store(out: Path, spec: StudySpec, dim: int):
+    """Raise ``StudyError`` if ``out`` holds another study (name or dimension), or files that are no study."""
+    out = Path(out)
+    if (out / STUDY_FILE).exists():
+        old, old_dim = read_study_file(out)
+        if old.name != spec.name or old_dim != dim:
+            raise StudyError([f"--out {out}: holds the {old_dim}-D study {old.name!r}, not the {dim}-D study "
+                              f"{spec.name!r}; choose another directory"])
+    elif out.exists() and any(out.iterdir()):
+        raise StudyError([f"--out {out}: is not empty and holds no uprush study; choose another directory"])
+
+
 def claim(out: Path, spec: StudySpec, dim: int, where: Path | None = None):
     """Record the study in ``out``, refusing a directory that holds another study (name or dimension).
 
@@ -303,13 +315,7 @@ def claim(out: Path, spec: StudySpec, dim: int, where: Path | None = None):
     if where is not None and spec.base.endswith(".toml") and not Path(spec.base).is_absolute():
         spec = spec.model_copy(update={"base": str((where / spec.base).resolve())})
     out = Path(out)
-    if (out / STUDY_FILE).exists():
-        old, old_dim = read_study_file(out)
-        if old.name != spec.name or old_dim != dim:
-            raise StudyError([f"--out {out}: holds the {old_dim}-D study {old.name!r}, not the {dim}-D study "
-                              f"{spec.name!r}; choose another directory"])
-    elif out.exists() and any(out.iterdir()):
-        raise StudyError([f"--out {out}: is not empty and holds no uprush study; choose another directory"])
+    check_store(out, spec, dim)
     out.mkdir(parents=True, exist_ok=True)
     data = spec.model_dump(mode="json", exclude_none=True)
     data["dim"] = dim
@@ -351,6 +357,7 @@ def row(p: PlannedCase, d: Path) -> dict:
             r[k] = s.get(k)
     made = s.get("uprush") or {}
     r["uprush_version"], r["uprush_commit"] = made.get("version"), made.get("commit")
+    r["threads"] = (s.get("numba_threads") or [None])[-1]  # of the run's last leg (recorded since 0.5.11)
     if r["status"] == "failed":
         err = d / "error.json"
         r["error"] = json.loads(err.read_text())["error"] if err.exists() else _reason(s)

@@ -98,9 +98,12 @@ def local_workers(opts: ClusterOptions) -> int:
     return opts.workers or max(1, cores // max(1, opts.threads))
 
 
-def workers_of(opts: ClusterOptions) -> int:
-    """How many cases run at once: the local workers, else the batch jobs or workers asked for (default 1)."""
-    return local_workers(opts) if not (opts.cluster or opts.scheduler) else opts.workers or 1
+def concurrency(opts: ClusterOptions) -> int:
+    """How many cases run at once at full speed, locally or as batch jobs (a scheduler's workers are its own):
+    the local workers, but no more than cores // threads, or the batch jobs asked for (default 1)."""
+    if opts.cluster:
+        return opts.workers or 1
+    return min(local_workers(opts), max(1, (os.cpu_count() or 1) // max(1, opts.threads)))
 
 
 def jobqueue_cluster(opts: ClusterOptions):
@@ -154,11 +157,9 @@ def run(out: Path, plan: study_mod.Plan, opts: ClusterOptions, checkpoint_every:
     picked = f", {len(chosen)} chosen by --only" if only else ""
     log(f"study: {len(planned)} case(s){picked}, {len(chosen) - len(todo)} done already, {len(todo)} to run")
     if todo:
-        eta = forecast.eta(out, plan, todo, workers_of(opts))
-        if eta:
-            log(f"  {eta}")
         client, what = client_for(opts)
         log(f"  running on {what}; dashboard: {client.dashboard_link or 'off'}")
+        _log_forecast(out, plan, todo, opts, client, log)
         client.run(_ignore_sigint)  # Ctrl-C stops the study here, not the cases mid-write on the workers
         try:
             futures = {
@@ -193,6 +194,18 @@ def run(out: Path, plan: study_mod.Plan, opts: ClusterOptions, checkpoint_every:
             if cluster is not None:
                 cluster.close()
     return study_mod.table(out, plan)
+
+
+def _log_forecast(out, plan, todo, opts, client, log):
+    """Log the study's forecast (``forecast``), if the store has finished cases to time it by; a store it
+    cannot read is the study's to report, not the forecast's."""
+    workers = len(client.scheduler_info()["workers"]) if opts.scheduler else concurrency(opts)
+    try:
+        total = forecast.Forecast(out, plan, todo, opts.threads).total(max(1, workers))
+    except (OSError, ValueError, KeyError) as err:
+        total = f"none ({type(err).__name__}: {err})"
+    if total:
+        log(f"  forecast: {total}")
 
 
 def _num(v, fmt=".4f") -> str:

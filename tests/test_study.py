@@ -109,7 +109,7 @@ def test_forecast_times_the_pending_cases_by_the_finished_ones(four, on_cluster,
     """--forecast runs nothing: a finished case shows the wall time it took, a pending one its cost
     (``study.estimated_cost``) over the median rate (cost per wall second) of the finished ones, and the
     study the longest-first schedule of those on the workers; with no finished case it says how to get one.
-    The study logs the same total before it runs the cases."""
+    The study logs the total of the cases it runs before it starts them."""
     import os
     import shutil
 
@@ -137,14 +137,16 @@ def test_forecast_times_the_pending_cases_by_the_finished_ones(four, on_cluster,
     res = CliRunner().invoke(app, ["study", str(four), "--out", str(tmp_path / "new"), "--forecast"])
     assert res.exit_code == 0 and "no finished case" in res.output and "--only LABEL" in res.output
     assert not (tmp_path / "new").exists()
+    res = CliRunner().invoke(app, ["study", "parameter", "--out", str(tmp_path / "p"), "--forecast"])
+    assert res.exit_code == 0 and "skipped  HD0.019_beta2.884_D0.31 " in res.output  # as --status lists them
     res = CliRunner().invoke(app, ["study", "bp4", "--out", str(part), "--forecast"])  # another study's store
     assert res.exit_code == 2 and "holds the 2-D study" in res.output
 
-    proc = _run_study(four, part)  # 2 workers of 1 thread: the longest case alone, the other two one after the other
+    smallest = min(gone, key=lambda p: study.estimated_cost(p.case))  # the study run on it logs its forecast
+    proc = _run_study(four, part, "--only", smallest.label)
     log, _ = proc.communicate(timeout=600)
     assert proc.returncode == 0, log
-    w = min(2, os.cpu_count() or 1)
-    assert f"forecast: {h(max(a, b + c) if w == 2 else a + b + c)} on {w} worker(s) ({h(a + b + c)} of case time" in log
+    assert f"forecast: {h(c)} on {min(2, os.cpu_count() or 1)} worker(s) ({h(c)} of case time, timed by the 1 " in log
 
 
 def test_forecast_schedule_threads_and_interrupted_cases(four, tmp_path):

@@ -62,6 +62,7 @@ class Forecast:
     def __init__(self, out: Path, plan: study_mod.Plan, chosen: list[study_mod.PlannedCase], threads: int | None = None):
         self.out = Path(out)
         self.chosen = chosen
+        self.skipped = plan.skipped
         self.rows = {p.key: study_mod.row(p, study_mod.case_dir(self.out, p)) for p in plan.cases}
         self.calibration = rate([(self.rows[p.key], p.case) for p in plan.cases], threads)
         todo = sorted((p for p in chosen if self.rows[p.key]["status"] != "done"),
@@ -93,6 +94,7 @@ class Forecast:
                 wall = _hours(s) + (" left" if r["status"] == "running" and s is not None else "")
             out.append(f"  {r['status']:8s} {p.label:28s} Δ = {p.case.particles.spacing:<7g} {particles:9.3g} fluid  "
                        f"{steps:8.3g} steps  {particles * steps / 1e9:8.3g} G particle-steps  {wall}")
+        out += [f"  skipped  {label:28s} {why}" for label, why in self.skipped]  # as ``sweep.status_lines``
         if not self.calibration:
             return out + [f"  no finished case in {self.out} (with this thread count) to time a particle-step on "
                           "this machine by: run one small case first (--only LABEL), then ask again"]

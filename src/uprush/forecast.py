@@ -9,8 +9,8 @@ over the cases run with the thread count asked for where their summaries record 
 of one store agreed to within 15 % of their median on a 2-core machine (the 33 cases of the 2-D
 parameter study: 0.69-0.93 M per s about 0.81; the three 3-D Table 1 levels: 0.354-0.364).
 
-The study hands its cases to ``workers`` workers in order of decreasing cost (``sweep.run``), each to the
-worker that frees first; the wall time of the whole is that schedule's.
+The study hands its cases to ``workers`` workers in order of decreasing cost (``study.longest_first``),
+each to the worker that frees first; the wall time of the whole is that schedule's.
 """
 
 from __future__ import annotations
@@ -65,8 +65,7 @@ class Forecast:
         self.skipped = plan.skipped
         self.rows = {p.key: study_mod.row(p, study_mod.case_dir(self.out, p)) for p in plan.cases}
         self.calibration = rate([(self.rows[p.key], p.case) for p in plan.cases], threads)
-        todo = sorted((p for p in chosen if self.rows[p.key]["status"] != "done"),
-                      key=lambda p: study_mod.estimated_cost(p.case), reverse=True)
+        todo = study_mod.longest_first([p for p in chosen if self.rows[p.key]["status"] != "done"])
         self.seconds = {p.key: (_left(self.out, p, self.rows[p.key]["status"]) * study_mod.estimated_cost(p.case)
                                 / self.calibration[0]) if self.calibration else None for p in todo}
 

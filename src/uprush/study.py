@@ -286,6 +286,11 @@ def estimated_cost(c: case_mod.Case) -> float:
     return particles * steps
 
 
+def longest_first(cases: list[PlannedCase]) -> list[PlannedCase]:
+    """The cases in the order a study hands them to its workers: decreasing ``estimated_cost``."""
+    return sorted(cases, key=lambda p: estimated_cost(p.case), reverse=True)
+
+
 def case_status(d: Path) -> str:
     """'done', 'failed', 'running' (started, unfinished: resumed if it has a checkpoint) or 'pending'."""
     if (d / "error.json").exists():

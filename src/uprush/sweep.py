@@ -152,8 +152,7 @@ def run(out: Path, plan: study_mod.Plan, opts: ClusterOptions, checkpoint_every:
     for label, why in plan.skipped:
         log(f"  skipped {label}: {why}")
     chosen = study_mod.select(plan, list(only))
-    todo = [p for p in chosen if study_mod.case_status(study_mod.case_dir(out, p)) != "done"]
-    todo.sort(key=lambda p: study_mod.estimated_cost(p.case), reverse=True)  # longest first
+    todo = study_mod.longest_first([p for p in chosen if study_mod.case_status(study_mod.case_dir(out, p)) != "done"])
     picked = f", {len(chosen)} chosen by --only" if only else ""
     log(f"study: {len(planned)} case(s){picked}, {len(chosen) - len(todo)} done already, {len(todo)} to run")
     if todo:

@@ -526,6 +526,62 @@ def test_2d_against_3d_pairs_the_cases_both_studies_finished():
     assert report.dimensions(*report._dimension_pairs([conv2, par2])) == []  # no 3-D study: no section
 
 
+def test_resolution_pairs_one_case_at_two_spacings():
+    """The report sets a case that two studies of one kind and dimension finished at two spacings side by side,
+    coarser first, and counts the Table 2 cases with H >= 4 dx at the coarser spacing within 20 % at each; a case
+    whose physics differs otherwise (here: the viscosity) or that ran at the same spacing in both is left out."""
+    from types import SimpleNamespace as NS
+
+    from uprush import case as case_mod
+    from uprush import report
+
+    base = case_mod.load("paper-nonbreaking")
+
+    def study_of(rows, overrides=()):
+        cases = {r["label"]: case_mod.apply_overrides(base, ["dim=2", f"particles.spacing={r['spacing_m']}",
+                                                             f"wave.height_ratio={r['H_over_D']}", *overrides])
+                 for r in rows}
+        return NS(spec=NS(kind="parameter"), dim=2, done=rows, case_of=lambda r: NS(case=cases[r["label"]]))
+
+    def row(label, hd, dx, rd, paper, breaking="none"):
+        return dict(label=label, dim=2, H_over_D=hd, depth_m=0.4, spacing_m=dx, R_over_D=rd, paper_R_over_D=paper,
+                    breaking=breaking)
+
+    coarse = study_of([row("HD0.2", 0.2, 0.02, 0.48, 0.62), row("HD0.4", 0.4, 0.02, 1.0, 1.35, "washback"),
+                       row("HD0.1", 0.1, 0.02, 0.27, 0.32), row("D0.2", 0.2, 0.01, 0.50, 0.46)])
+    fine = study_of([row("HD0.2", 0.2, 0.01, 0.52, 0.62), row("HD0.4", 0.4, 0.01, 1.12, 1.35, "washback"),
+                     row("HD0.1", 0.1, 0.01, 0.28, 0.32), row("D0.2", 0.2, 0.01, 0.50, 0.46)])
+    laminar = study_of([row("HD0.2", 0.2, 0.005, 0.6, 0.62)], ["physics.viscosity=laminar"])
+    pairs = report._spacing_pairs([fine, laminar, coarse])
+    assert [(a["label"], a["spacing_m"], b["spacing_m"]) for a, b in pairs] == [
+        ("HD0.1", 0.02, 0.01), ("HD0.2", 0.02, 0.01), ("HD0.4", 0.02, 0.01)]
+    md = "\n".join(report.resolution(pairs))
+    # 0.48 -> 0.52: +8.333 %; paper 0.62: -22.58 % and -16.13 %
+    assert "| 2-D | HD0.2 | 0.02 | 0.48 | 0.01 | 0.52 | 8.333 | 0.62 | -22.58 | -16.13 | none / none |" in md
+    # H >= 4 dx at 0.02 m: HD0.2 (22.58 -> 16.13 %) and HD0.4 (25.93 -> 17.04 %); HD0.1 spans 2 dx
+    assert ("**2**; within 20 % of Table 2 **0** at the coarser spacing and **2** at the finer; "
+            "mean |diff| 24.3 % and **16.6 %**, max 25.9 % and 17.0 %.") in md
+    assert report.resolution(report._spacing_pairs([coarse])) == []
+
+
+def test_report_sets_apart_two_studies_of_one_kind_and_dimension(on_cluster, tmp_path):
+    """Two parameter studies of one dimension in one report folder (say, at two spacings) get headings and
+    figure files of their own, named by their directories."""
+    import shutil
+
+    from uprush import report
+
+    out, _ = on_cluster
+    for name in ("coarse", "fine dx"):
+        shutil.copytree(out, tmp_path / name, ignore=shutil.ignore_patterns("report"))
+    md = report.build(tmp_path).read_text()
+    assert "## Parameter study (Table 2, Figs 3-5), 2-D, coarse" in md
+    assert "## Parameter study (Table 2, Figs 3-5), 2-D, fine dx" in md
+    for png in ("fig3_runup_2d_coarse.png", "fig3_runup_2d_fine-dx.png", "regimes_2d_fine-dx.png"):
+        assert f"]({png})" in md and (tmp_path / "report" / png).stat().st_size > 5000
+    assert "## Resolution" not in md  # the same cases at the same spacing: no pair
+
+
 def test_power_fit_recovers_a_power_law():
     """Eq. 22's form fitted to R/D = 3.149 (H/D)^0.51 (the paper's Eq. 22) gives its coefficient and exponent
     to 1e-10."""

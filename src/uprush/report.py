@@ -15,7 +15,9 @@ Per study kind (see ``study``):
   each t*, with the RMS error.
 
 Every figure title says 2-D or 3-D.  Fig. 2 (paddle) is taken from a finished case.  Where the folder holds
-a 2-D and a 3-D study of one kind, the cases both finished are set side by side (``dimensions``).
+a 2-D and a 3-D study of one kind, the cases both finished are set side by side (``dimensions``); where it
+holds two studies of one kind and dimension (the same study at two spacings, say), each is named by its
+directory and the cases both finished are set side by side by spacing (``resolution``).
 """
 
 from __future__ import annotations
@@ -24,6 +26,7 @@ import datetime
 import io
 import json
 import math
+import re
 import shutil
 from pathlib import Path
 
@@ -100,7 +103,14 @@ class _Study:
         self.plan = study_mod.plan(self.spec, self.dim, where=d)
         self.rows = [study_mod.row(p, study_mod.case_dir(d, p)) for p in self.plan.cases]
         self.done = [r for r in self.rows if r["status"] == "done"]
-        self.tag = f"{self.dim}-D"
+        self.tag = f"{self.dim}-D"  # in headings and figure titles
+        self.slug = f"{self.dim}d"  # in figure file names
+
+    def set_apart(self):
+        """Name the study by its directory too, where the report holds another study of its kind and dimension
+        (the same study at another spacing, say), so that their headings and figures stay apart."""
+        self.tag = f"{self.dim}-D, {self.dir.name}"
+        self.slug = f"{self.dim}d_" + re.sub(r"[^A-Za-z0-9.-]+", "-", self.dir.name)
 
     def case_of(self, r) -> study_mod.PlannedCase:
         return next(p for p in self.plan.cases if p.key == r["key"])
@@ -204,7 +214,7 @@ def convergence(s: _Study, out: Path, vfolder) -> str:
     ax.invert_xaxis()
     ax.legend()
     ax.set_title(f"Convergence, β = 20°, H/D = 0.1 ({s.tag})", fontsize=10)
-    md += ["", f"![convergence]({_save(fig, out / f'table1_convergence_{s.dim}d.png')})"]
+    md += ["", f"![convergence]({_save(fig, out / f'table1_convergence_{s.slug}.png')})"]
     return "\n".join(md)
 
 
@@ -324,7 +334,7 @@ def _fig3(s, out):
     ax.set_ylim(0, None)
     ax.legend(fontsize=7, title="filled: uprush, open: paper; lines: Eq. 18", title_fontsize=7)
     ax.set_title(f"Fig. 3: run-up vs wave height ({s.tag})", fontsize=10)
-    return _save(fig, out / f"fig3_runup_{s.dim}d.png")
+    return _save(fig, out / f"fig3_runup_{s.slug}.png")
 
 
 def power_fit(rows, key):
@@ -369,7 +379,7 @@ def _fig4(s, out, md):
     ax.set_ylabel("R/D")
     ax.legend(fontsize=7)
     ax.set_title(f"Fig. 4: breaking and non-breaking run-up ({s.tag})", fontsize=10)
-    return _save(fig, out / f"fig4_loglog_{s.dim}d.png")
+    return _save(fig, out / f"fig4_loglog_{s.slug}.png")
 
 
 def _regime_map(s, out):
@@ -391,7 +401,7 @@ def _regime_map(s, out):
     ax.set_ylabel("H/D")
     ax.legend(fontsize=7)
     ax.set_title(f"Breaking regime of every case ({s.tag})", fontsize=10)
-    return _save(fig, out / f"regimes_{s.dim}d.png")
+    return _save(fig, out / f"regimes_{s.slug}.png")
 
 
 def _breaking_section(s, out) -> str:
@@ -464,7 +474,7 @@ def _fig5(s, out) -> str | None:
     fig.colorbar(sc, ax=axes, shrink=0.5, label="speed (m/s)")
     fig.suptitle(f"Fig. 5: {r['label']} ({s.tag}), run-up (left) and washback (right); t* = t sqrt(g/H), "
                  f"crest at the toe at t* = {FIG5_T_STAR[0]}", fontsize=9)
-    name = f"fig5_breaking_{s.dim}d.png"
+    name = f"fig5_breaking_{s.slug}.png"
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=DPI)
     plt.close(fig)
@@ -535,7 +545,7 @@ def bp4(s: _Study, out: Path, vfolder) -> str:
     ax.set_ylabel("R/d")
     ax.legend(fontsize=7)
     ax.set_title(f"Run-up on the 1:19.85 beach ({s.tag})", fontsize=10)
-    md += ["", f"![bp4 runup]({_save(fig, out / f'bp4_runup_{s.dim}d.png')})"]
+    md += ["", f"![bp4 runup]({_save(fig, out / f'bp4_runup_{s.slug}.png')})"]
     for r in s.done:
         prof = study_mod.case_dir(s.dir, s.case_of(r)) / "profiles.csv"
         labp = validation.profiles(vfolder, round(r["H_over_D"], 4))
@@ -569,7 +579,7 @@ def _profiles(s, r, prof: Path, labp, out) -> str:
     axes[-1].set_xlim(25, -10)
     axes[-1].set_xlabel("x/d (from the initial shoreline, offshore positive)")
     fig.suptitle(f"BP4 free surface, H/d = {r['H_over_D']:g} ({s.tag})", fontsize=10)
-    name = _save(fig, out / f"bp4_profiles_Hd{r['H_over_D']:g}_{s.dim}d.png")
+    name = _save(fig, out / f"bp4_profiles_Hd{r['H_over_D']:g}_{s.slug}.png")
     return "\n".join([f"Free-surface profiles, H/d = {r['H_over_D']:g} (RMS of η/d at the lab points the model's profile spans; where it has no water on the beach, its surface is the dry bed):", "",
                       _md_table(["t*", "lab points", "used", "RMS error (η/d)"], rows), "", f"![profiles]({name})"])
 
@@ -606,20 +616,34 @@ def dimensions(pairs, limit=None) -> list[str]:
     return md
 
 
-def _but_dimension(c: case_mod.Case) -> dict:
-    """A case's fields less those a 2-D and a 3-D run of it may differ in (name, dimension, spacing, width)
-    and those that change no result (how often particle snapshots are written)."""
+# Fields two runs of one case may differ in and still be the same physics: the name, and how often
+# particle snapshots are written (no result changes); across dimensions also the spacing and the tank width.
+SAME_PHYSICS_BUT = ("name", "output.snapshot_interval")
+ACROSS_DIMENSIONS = SAME_PHYSICS_BUT + ("dim", "particles.spacing", "tank.width")
+ACROSS_SPACINGS = SAME_PHYSICS_BUT + ("particles.spacing",)
+
+
+def _but(c: case_mod.Case, fields) -> dict:
+    """A case's fields less ``fields`` (dotted names)."""
     d = c.model_dump(mode="json")
-    for key in ("name", "dim"):
-        d.pop(key)
-    d["particles"].pop("spacing")
-    d["tank"].pop("width")
-    d["output"].pop("snapshot_interval")
+    for f in fields:
+        *path, key = f.split(".")
+        sub = d
+        for k in path:
+            sub = sub[k]
+        sub.pop(key)
     return d
 
 
+def _matches(a, b, fields):
+    """(row of study a, row of study b) for the finished cases of one label whose cases agree but for ``fields``."""
+    rows = {r["label"]: r for r in a.done}
+    return [(rows[r["label"]], r) for r in b.done if r["label"] in rows
+            and _but(a.case_of(rows[r["label"]]).case, fields) == _but(b.case_of(r).case, fields)]
+
+
 def _dimension_pairs(studies):
-    """(2-D row, 3-D row) pairs of the finished cases of the same label and physics (``_but_dimension``) in a
+    """(2-D row, 3-D row) pairs of the finished cases of the same label and physics (``ACROSS_DIMENSIONS``) in a
     2-D and a 3-D study of one kind, in the 3-D studies' order; and (the 2-D convergence study's Richardson
     value, its finest 3-D level) or None."""
     by_kind: dict[str, dict[int, list[_Study]]] = {}
@@ -629,13 +653,49 @@ def _dimension_pairs(studies):
     for kind, dims in by_kind.items():
         for s3 in dims.get(3, []):
             for s2 in dims.get(2, []):
-                two = {r["label"]: r for r in s2.done}
-                pairs += [(two[r["label"]], r) for r in s3.done if r["label"] in two
-                          and _but_dimension(s2.case_of(two[r["label"]]).case) == _but_dimension(s3.case_of(r).case)]
+                pairs += _matches(s2, s3, ACROSS_DIMENSIONS)
                 ext = _richardson(s2.done) if kind == "convergence" and s3.done else None
                 if ext and limit is None:
                     limit = ext.value, min(s3.done, key=lambda r: r["spacing_m"])
     return pairs, limit
+
+
+def _spacing_pairs(studies):
+    """(coarser row, finer row) pairs of the finished cases of the same label and physics but for the particle
+    spacing (``ACROSS_SPACINGS``) in two studies of one kind and dimension: one case at two resolutions."""
+    pairs = []
+    for a in studies:
+        for b in studies:
+            if a is not b and a.spec.kind == b.spec.kind and a.dim == b.dim:
+                pairs += [(ra, rb) for ra, rb in _matches(a, b, ACROSS_SPACINGS) if ra["spacing_m"] > rb["spacing_m"]]
+    return sorted(pairs, key=lambda p: (p[1]["dim"], p[1]["label"], p[0]["spacing_m"]))
+
+
+def resolution(pairs) -> list[str]:
+    """One case at two spacings: ``pairs`` of finished (coarser row, finer row) (``_spacing_pairs``), the change of
+    R/D and each against the paper; for the Table 2 cases that span H >= 4 dx at the coarser spacing and do not
+    break during run-up (the acceptance set of the parameter study), how many are within 20 % at each spacing.
+    Markdown lines (none without pairs)."""
+    if not pairs:
+        return []
+    table = [[f"{b['dim']}-D", b["label"], a["spacing_m"], a["R_over_D"], b["spacing_m"], b["R_over_D"],
+              _rel(b["R_over_D"], a["R_over_D"]), b.get("paper_R_over_D"), _rel(a["R_over_D"], b.get("paper_R_over_D")),
+              _rel(b["R_over_D"], b.get("paper_R_over_D")), f"{a['breaking']} / {b['breaking']}"] for a, b in pairs]
+    md = ["## Resolution: one case at two spacings", "",
+          "The cases that two studies of one kind and dimension both finished with the same physics but for the "
+          "particle spacing Δ.", "",
+          _md_table(["dim", "case", "Δ coarse (m)", "R/D", "Δ fine (m)", "R/D", "fine vs coarse %", "paper R/D",
+                     "coarse vs paper %", "fine vs paper %", "breaking coarse / fine"], table)]
+    held = [(abs(_rel(a["R_over_D"], a["paper_R_over_D"])), abs(_rel(b["R_over_D"], b["paper_R_over_D"])))
+            for a, b in pairs if a.get("paper_R_over_D") and _regime_ok(a) and _regime_ok(b)
+            and a["H_over_D"] * a["depth_m"] / a["spacing_m"] >= 4 - 1e-9]
+    if held:
+        coarse, fine = np.array(held).T
+        md += ["", f"Of these pairs, those of Table 2 cases with H ≥ 4Δ at the coarser spacing that break during "
+               f"run-up at neither: **{len(held)}**; within 20 % of Table 2 **{int((coarse <= 20).sum())}** at the coarser "
+               f"spacing and **{int((fine <= 20).sum())}** at the finer; mean |diff| {coarse.mean():.1f} % and "
+               f"**{fine.mean():.1f} %**, max {coarse.max():.1f} % and {fine.max():.1f} %."]
+    return md
 
 
 def build(d: Path, validation_path: str | Path | None = None) -> Path:
@@ -651,21 +711,24 @@ def build(d: Path, validation_path: str | Path | None = None) -> Path:
           f"uprush {__version__}, commit `{output.git_commit()}`, {datetime.date.today().isoformat()}. "
           f"Validation data: `{vfolder if vfolder else 'not found'}`.", ""]
     paddle = None
-    studies = []
-    for sd in dirs:
-        s = _Study(sd)
-        studies.append(s)
+    studies = [_Study(sd) for sd in dirs]
+    for s in studies:
+        if sum(o.spec.kind == s.spec.kind and o.dim == s.dim for o in studies) > 1:
+            s.set_apart()
+    for s in studies:
+        sd = s.dir
         section = SECTIONS.get(s.spec.kind)
         md += [section(s, out, vfolder) if section else f"## {s.spec.name} ({s.tag})\n\n{s.status_line()}", ""]
         if paddle is None and s.done:  # the paper's Fig. 2 case: H/D = 0.1, D = 0.4 m, or the nearest
             r = min(s.done, key=lambda r: abs(r["H_over_D"] - 0.1) + abs(r["depth_m"] - 0.4))
             src = study_mod.case_dir(sd, s.case_of(r)) / "paddle.png"
             if src.exists():
-                paddle = f"fig2_paddle_{s.spec.name}_{s.dim}d.png"
+                paddle = f"fig2_paddle_{s.spec.name}_{s.slug}.png"
                 shutil.copyfile(src, out / paddle)
                 md += ["## Paddle motion (Fig. 2)", "", f"Case `{r['label']}` of `{s.spec.name}` ({s.tag}):",
                        "", f"![paddle]({paddle})", ""]
     md += dimensions(*_dimension_pairs(studies))
+    md += resolution(_spacing_pairs(studies))
     path = out / "report.md"
     output.atomic_write_text(path, "\n".join(md) + "\n")
     return path

@@ -4,7 +4,7 @@ VENV ?= .venv
 BIN = $(VENV)/bin
 CORES ?= $(shell $(PY) -c 'import os; print(os.cpu_count() or 1)')
 
-.PHONY: demo test bench setup validate validate-3d
+.PHONY: demo test bench setup validate validate-3d validate-fine
 
 $(BIN)/uprush: pyproject.toml
 	$(PY) -m venv $(VENV)
@@ -41,4 +41,12 @@ validate-3d: setup   ## 3-D Table 1 (dx 0.03, 0.025 m), H/D 0.2, 0.3, 0.65 and 0
 	-$(BIN)/uprush study parameter --dim 3 --only 'HD0.[23]_beta20_D0.4' --only 'HD0.65_beta20_D0.4' \
 		--only HD0.7_beta20_D0.4 --set particles.spacing=0.03 \
 		--out runs/validate/parameter-3d --workers 1 --threads $(CORES) --no-progress
+	$(BIN)/uprush report runs/validate
+
+# Table 2's acceptance set (H >= 4 Delta at the study's Delta = 0.02 m, 11 cases) again at D/Delta = 40 (Delta = 0.01 m, at which
+# the study already runs its two D = 0.2 m cases, 4 min); the report then sets each case beside its Delta = 0.02 m run (section Resolution)
+validate-fine: setup ## Table 2's 11 acceptance cases at Delta = 0.01 m into runs/validate, then the report
+	-$(BIN)/uprush study parameter --set particles.spacing=0.01 --only 'HD0.2_*' --only 'HD0.25_*' \
+		--only 'HD0.3_beta20*' --only 'HD0.35_*' --only 'HD0.4_*' \
+		--out runs/validate/parameter-2d-dx0.01 --no-progress
 	$(BIN)/uprush report runs/validate

@@ -142,6 +142,12 @@ def test_forecast_times_the_pending_cases_by_the_finished_ones(four, on_cluster,
     res = CliRunner().invoke(app, ["study", "bp4", "--out", str(part), "--forecast"])  # another study's store
     assert res.exit_code == 2 and "holds the 2-D study" in res.output
 
+    one, other = plan.cases[:2]  # a running study times what is left by the cases it has finished itself
+    now = forecast.Forecast(out, plan, [other], timed_by=frozenset({one.key}))
+    wall = json.loads((study.case_dir(out, one) / "summary.json").read_text())["wall_s"]
+    assert now.timed_now and now.calibration == (study.estimated_cost(one.case) / wall, 1)
+    assert forecast.Forecast(out, plan, [other]).calibration[1] == 4
+
     smallest = min(gone, key=lambda p: study.estimated_cost(p.case))  # the study run on it logs its forecast
     proc = _run_study(four, part, "--only", smallest.label)
     log, _ = proc.communicate(timeout=600)
@@ -339,6 +345,11 @@ def test_smoke_study_report(on_cluster):
     """`uprush study --report` writes the report after the cases (one command), and `uprush report` writes it again."""
     out, log = on_cluster
     assert f"report: {out / 'report' / 'report.md'}" in log
+    # an empty store has nothing to time a forecast by; after each case, what is left is timed by this run's cases
+    assert "  forecast: " not in log
+    first = log.index("  [1/4] ")
+    assert "  forecast of the 3 case(s) left: " in log[first:] and "timed by the 1 case(s) this run finished)" in log
+    assert "  forecast of the 1 case(s) left: " in log and "case(s) left" not in log[log.index("  [4/4] "):]
     first = (out / "report" / "report.md").read_text()
     res = CliRunner().invoke(app, ["report", str(out)])
     assert res.exit_code == 0, res.output

@@ -10,7 +10,9 @@ of one store agreed to within 15 % of their median on a 2-core machine (the 33 c
 parameter study: 0.69-0.93 M per s about 0.81; the three 3-D Table 1 levels: 0.354-0.364).
 
 The study hands its cases to ``workers`` workers in order of decreasing cost (``study.longest_first``),
-each to the worker that frees first; the wall time of the whole is that schedule's.
+each to the worker that frees first; the wall time of the whole is that schedule's.  A running study
+forecasts what is left again after each case, timed by the cases it has finished itself: the machine's
+speed drifts (±40 % in a day on the 2-core machine of 0.5.12), and they measure it as it is now.
 """
 
 from __future__ import annotations
@@ -59,12 +61,17 @@ class Forecast:
     ``calibration`` (``rate``) and ``seconds``, the wall time each unfinished chosen case still needs
     (None without calibration), in the order the study hands them out."""
 
-    def __init__(self, out: Path, plan: study_mod.Plan, chosen: list[study_mod.PlannedCase], threads: int | None = None):
+    def __init__(self, out: Path, plan: study_mod.Plan, chosen: list[study_mod.PlannedCase], threads: int | None = None,
+                 timed_by: frozenset[str] = frozenset()):
         self.out = Path(out)
         self.chosen = chosen
         self.skipped = plan.skipped
         self.rows = {p.key: study_mod.row(p, study_mod.case_dir(self.out, p)) for p in plan.cases}
-        self.calibration = rate([(self.rows[p.key], p.case) for p in plan.cases], threads)
+        pairs = [(self.rows[p.key], p.case) for p in plan.cases]
+        # the cases a running study has finished time the machine as it runs now (its speed drifts): they alone, if any
+        self.calibration = rate([(r, c) for r, c in pairs if r["key"] in timed_by], threads)
+        self.timed_now = self.calibration is not None
+        self.calibration = self.calibration or rate(pairs, threads)
         todo = study_mod.longest_first([p for p in chosen if self.rows[p.key]["status"] != "done"])
         self.seconds = {p.key: (_left(self.out, p, self.rows[p.key]["status"]) * study_mod.estimated_cost(p.case)
                                 / self.calibration[0]) if self.calibration else None for p in todo}
@@ -75,7 +82,7 @@ class Forecast:
         if not left or not self.calibration:
             return None
         return (f"{_hours(makespan(left, workers))} on {workers} worker(s) ({_hours(sum(left))} of case time, "
-                f"timed by the {self.calibration[1]} finished case(s))")
+                f"timed by the {self.calibration[1]} {'case(s) this run finished' if self.timed_now else 'finished case(s)'})")
 
     def lines(self, name: str, workers: int | None) -> list[str]:
         """The forecast in words: a line per chosen case, then the rate and the total on ``workers``

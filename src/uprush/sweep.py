@@ -168,6 +168,7 @@ def run(out: Path, plan: study_mod.Plan, opts: ClusterOptions, checkpoint_every:
             }
             bar = _Bar(len(todo)) if progress else None
             start = time.perf_counter()
+            returned, finished = set(), set()  # keys of the cases back from the workers; of those that completed
             for i, fut in enumerate(as_completed(futures), 1):
                 p = futures[fut]
                 try:
@@ -178,6 +179,12 @@ def run(out: Path, plan: study_mod.Plan, opts: ClusterOptions, checkpoint_every:
                 msg = (f"R/D = {_num(res['R_over_D'])}, breaking {res['breaking']}" if res["status"] == "completed"
                        else f"FAILED: {res.get('error')}")
                 log(f"  [{i}/{len(todo)}] {p.label}: {msg}  ({time.perf_counter() - start:.0f} s)")
+                returned.add(p.key)
+                if res["status"] == "completed":
+                    finished.add(p.key)
+                left = [q for q in todo if q.key not in returned]
+                if left and finished:
+                    _log_forecast(out, plan, left, opts, client, log, frozenset(finished))
                 if bar:
                     bar.advance()
             if bar:
@@ -195,16 +202,16 @@ def run(out: Path, plan: study_mod.Plan, opts: ClusterOptions, checkpoint_every:
     return study_mod.table(out, plan)
 
 
-def _log_forecast(out, plan, todo, opts, client, log):
-    """Log the study's forecast (``forecast``), if the store has finished cases to time it by; a store it
-    cannot read is the study's to report, not the forecast's."""
+def _log_forecast(out, plan, todo, opts, client, log, finished: frozenset[str] = frozenset()):
+    """Log the forecast (``forecast``) of the cases ``todo``, if the store has finished cases to time it by (those
+    of this run, ``finished``, if any); a store it cannot read is the study's to report, not the forecast's."""
     workers = len(client.scheduler_info()["workers"]) if opts.scheduler else concurrency(opts)
     try:
-        total = forecast.Forecast(out, plan, todo, opts.threads).total(max(1, workers))
+        total = forecast.Forecast(out, plan, todo, opts.threads, finished).total(max(1, workers))
     except (OSError, ValueError, KeyError) as err:
         total = f"none ({type(err).__name__}: {err})"
     if total:
-        log(f"  forecast: {total}")
+        log(f"  forecast{f' of the {len(todo)} case(s) left' if finished else ''}: {total}")
 
 
 def _num(v, fmt=".4f") -> str:

@@ -69,9 +69,9 @@ class Forecast:
         self.rows = {p.key: study_mod.row(p, study_mod.case_dir(self.out, p)) for p in plan.cases}
         pairs = [(self.rows[p.key], p.case) for p in plan.cases]
         # the cases a running study has finished time the machine as it runs now (its speed drifts): they alone, if any
-        self.calibration = rate([(r, c) for r, c in pairs if r["key"] in timed_by], threads)
-        self.timed_now = self.calibration is not None
-        self.calibration = self.calibration or rate(pairs, threads)
+        now = rate([(r, c) for r, c in pairs if r["key"] in timed_by], threads)
+        self.timed_now = now is not None
+        self.calibration = now or rate(pairs, threads)
         todo = study_mod.longest_first([p for p in chosen if self.rows[p.key]["status"] != "done"])
         self.seconds = {p.key: (_left(self.out, p, self.rows[p.key]["status"]) * study_mod.estimated_cost(p.case)
                                 / self.calibration[0]) if self.calibration else None for p in todo}

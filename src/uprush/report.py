@@ -159,6 +159,16 @@ def _regime_ok(r):
     return r["breaking"] in ("none", "washback")
 
 
+def _h_over_dx(r):
+    """Particle spacings the wave height H spans."""
+    return r["H_over_D"] * r["depth_m"] / r["spacing_m"]
+
+
+def _in_acceptance_set(r):
+    """A case the parameter study's criterion counts: H >= 4 dx, and no breaking during run-up."""
+    return _h_over_dx(r) >= 4 - 1e-9 and _regime_ok(r)
+
+
 # -- convergence -------------------------------------------------------------
 
 def _richardson(rows):
@@ -225,9 +235,9 @@ def parameter(s: _Study, out: Path, vfolder) -> str:
     t2 = [r for r in s.rows if r.get("paper_R_over_D") is not None]
     table, diffs = [], []  # diffs: (|diff|, breaks in the washback)
     for r in t2:
-        h_dx = r["H_over_D"] * r["depth_m"] / r["spacing_m"]
+        h_dx = _h_over_dx(r)
         d = _rel(r["R_over_D"], r["paper_R_over_D"]) if r["status"] == "done" else None
-        if d is not None and h_dx >= 4 - 1e-9 and _regime_ok(r):
+        if d is not None and _in_acceptance_set(r):
             diffs.append((abs(d), r["breaking"] == "washback"))
         table.append([r["H_over_D"], r["beta_deg"], r["depth_m"], r["spacing_m"], h_dx, r["R_over_D"],
                       r["R_over_D_rest"], r["paper_R_over_D"], d, runup_law(r["H_over_D"], r["beta_deg"]),
@@ -248,7 +258,7 @@ def parameter(s: _Study, out: Path, vfolder) -> str:
     if extra:
         md += ["", "Cases beyond Table 2 (breaking waves, other beaches):", ""]
         md.append(_md_table(["case", "H/D", "β (°)", "H/Δ", "R/D", "R/D body", "law (Eq. 18)", "breaking"],
-                            [[r["label"], r["H_over_D"], r["beta_deg"], r["H_over_D"] * r["depth_m"] / r["spacing_m"],
+                            [[r["label"], r["H_over_D"], r["beta_deg"], _h_over_dx(r),
                               r["R_over_D"], r["R_over_D_body"], runup_law(r["H_over_D"], r["beta_deg"]),
                               r["breaking"]] for r in sorted(extra, key=lambda r: (r["beta_deg"], r["H_over_D"]))]))
     if s.plan.skipped:
@@ -524,7 +534,7 @@ def bp4(s: _Study, out: Path, vfolder) -> str:
     for r in sorted(s.done, key=lambda r: r["H_over_D"]):
         near = validation.lab_runup_at(vfolder, r["H_over_D"])
         interp = float(np.exp(np.interp(np.log(r["H_over_D"]), np.log(lh), np.log(lr))))
-        table.append([r["H_over_D"], r["H_over_D"] * r["depth_m"] / r["spacing_m"], r["R_over_D"], r["R_over_D_rest"],
+        table.append([r["H_over_D"], _h_over_dx(r), r["R_over_D"], r["R_over_D_rest"],
                       r["R_over_D_body"], near, interp, _rel(r["R_over_D"], near), _rel(r["R_over_D_rest"], near),
                       _rel(r["R_over_D_body"], near), r["breaking"]])
     md.append(_md_table(["H/d", "H/Δ", "R/d", "R/d from rest", "R/d body", "lab (±0.01)", "lab (interpolated)", "diff %",
@@ -687,8 +697,7 @@ def resolution(pairs) -> list[str]:
           _md_table(["dim", "case", "Δ coarse (m)", "R/D", "Δ fine (m)", "R/D", "fine vs coarse %", "paper R/D",
                      "coarse vs paper %", "fine vs paper %", "breaking coarse / fine"], table)]
     held = [(abs(_rel(a["R_over_D"], a["paper_R_over_D"])), abs(_rel(b["R_over_D"], b["paper_R_over_D"])))
-            for a, b in pairs if a.get("paper_R_over_D") and _regime_ok(a) and _regime_ok(b)
-            and a["H_over_D"] * a["depth_m"] / a["spacing_m"] >= 4 - 1e-9]
+            for a, b in pairs if a.get("paper_R_over_D") and _in_acceptance_set(a) and _regime_ok(b)]
     if held:
         coarse, fine = np.array(held).T
         md += ["", f"Of these pairs, those of Table 2 cases with H ≥ 4Δ at the coarser spacing that break during "
@@ -716,12 +725,11 @@ def build(d: Path, validation_path: str | Path | None = None) -> Path:
         if sum(o.spec.kind == s.spec.kind and o.dim == s.dim for o in studies) > 1:
             s.set_apart()
     for s in studies:
-        sd = s.dir
         section = SECTIONS.get(s.spec.kind)
         md += [section(s, out, vfolder) if section else f"## {s.spec.name} ({s.tag})\n\n{s.status_line()}", ""]
         if paddle is None and s.done:  # the paper's Fig. 2 case: H/D = 0.1, D = 0.4 m, or the nearest
             r = min(s.done, key=lambda r: abs(r["H_over_D"] - 0.1) + abs(r["depth_m"] - 0.4))
-            src = study_mod.case_dir(sd, s.case_of(r)) / "paddle.png"
+            src = study_mod.case_dir(s.dir, s.case_of(r)) / "paddle.png"
             if src.exists():
                 paddle = f"fig2_paddle_{s.spec.name}_{s.slug}.png"
                 shutil.copyfile(src, out / paddle)

@@ -2,7 +2,6 @@
 and the allowed range, nothing written, no traceback.  Plus property tests of the validator."""
 
 import math
-import tomllib
 
 import pytest
 import tomli_w
@@ -196,5 +195,6 @@ def test_validator_never_crashes_on_random_text(text):
         case.resolve(case.from_toml(text))
     except case.CaseError as err:
         assert err.problems
-    else:
-        assert tomllib.loads(text) is not None
+    else:  # a text the validator accepts is a case that survives its own case.toml
+        c = case.from_toml(text)
+        assert case.from_toml(c.to_toml()) == c

@@ -15,7 +15,7 @@ def test_kernel_integrates_to_one(dim):
     alpha = wendland_alpha(dim, h)
     shell = (lambda r: 2 * math.pi * r) if dim == 2 else (lambda r: 4 * math.pi * r * r)
     total, _ = quad(lambda r: wendland_w(r, h, alpha) * shell(r), 0.0, 2 * h)
-    assert total == pytest.approx(1.0, rel=1e-3)
+    assert total == pytest.approx(1.0, rel=1e-9)  # a polynomial on [0, 2h]: quad is exact to round-off
 
 
 @pytest.mark.parametrize("dim", [2, 3])
@@ -69,6 +69,9 @@ def test_kernel_vanishes_at_support():
     assert boundary_kernel(2.0, 1.0) == 0.0
 
 
+LATTICE_GRADIENT = {(2, 1.3): 0.9739, (3, 1.3): 0.9789, (2, 1.5): 0.9974, (3, 1.5): 1.0006}  # the docstring's
+
+
 @pytest.mark.parametrize("dim", [2, 3])
 @pytest.mark.parametrize("h_factor", [1.3, 1.5])
 def test_lattice_gradient_of_a_linear_field(dim, h_factor):
@@ -85,4 +88,4 @@ def test_lattice_gradient_of_a_linear_field(dim, h_factor):
     F = np.array([wendland_f(ri, h, alpha) if ri > 0 else 0.0 for ri in r])
     x = grids[0]
     total = float(np.sum(x * F * (-x))) * dx**dim  # grad_i W_ij = F (r_i - r_j), r_i = 0
-    assert abs(total - 1.0) < (0.03 if h_factor == 1.3 else 0.003)
+    assert total == pytest.approx(LATTICE_GRADIENT[dim, h_factor], abs=5e-5)

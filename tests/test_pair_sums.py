@@ -98,3 +98,14 @@ def test_rates_equal_the_dense_sums(dim, chunks, diffusion, rates_of):
     assert np.array_equal(nnb, (F != 0).sum(axis=1))
     np.testing.assert_allclose(drho, want_drho, rtol=0, atol=1e-12 * np.abs(want_drho).max())
     np.testing.assert_allclose(acc, want_acc, rtol=0, atol=1e-12 * np.abs(want_acc).max())
+
+
+@pytest.mark.parametrize("diffusion", [None, "fourtakas"])
+@pytest.mark.parametrize("dim", [2, 3])
+def test_internal_forces_cancel(dim, diffusion, rates_of):
+    """Newton's third law: the pressure, viscous and SPS-stress forces of a pair are equal and opposite, so
+    without walls the momentum changes by gravity alone, sum_i m (a_i - g) = 0 (to round-off: 1e-12 of
+    sum_i m |a_i - g|; a term added to one particle of a pair only would leave O(1) of it)."""
+    _, acc, _ = _rates(rates_of[diffusion], _cloud(dim), 2)
+    internal = acc - [0.0, 0.0, GZ]
+    assert np.abs(internal.sum(axis=0)).max() < 1e-12 * np.abs(internal).sum()

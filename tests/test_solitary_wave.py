@@ -41,7 +41,7 @@ def wave_run(request):
     sim = Simulation(model)
     sim.run(end_time=crest_at_8D + 0.55)
     rows = np.array(sim.rows, dtype=float)
-    return model, rows
+    return model, rows, sim.header
 
 
 def _crest_time(t, eta):
@@ -60,7 +60,7 @@ def test_celerity(wave_run, request):
             "known defect: on MK walls at h = 1.3 dx the crest travels at -4.7 to -5.0 % of sqrt(g (D + H)), at the 5 % "
             "limit (it passes or not with the floating-point state earlier tests leave); -3.3 % at h = 1.5 dx (the 2.6 % short lattice gradient at 1.3 dx, test_kernels), -0.5 % on Adami "
             "walls at h = 1.5 dx (measured with this test's run)")))
-    model, rows = wave_run
+    model, rows, _ = wave_run
     t = rows[:, 0]
     c = 4 * D / (_crest_time(t, rows[:, -1]) - _crest_time(t, rows[:, -3]))
     assert c == pytest.approx(np.sqrt(9.81 * D * (1 + H_OVER_D)), rel=0.05)
@@ -72,5 +72,20 @@ def test_amplitude(wave_run, request):
         request.applymarker(pytest.mark.xfail(strict=False, reason=(
             "known defect: on Adami walls at h = 1.5 dx the crest at 5 D is 0.0348 m, 13 % under H (measured), "
             "though it travels at the right speed")))
-    _, rows = wave_run
+    _, rows, _ = wave_run
     assert np.nanmax(rows[:, -2]) == pytest.approx(H_OVER_D * D, rel=0.10)
+
+
+def test_kinetic_energy(wave_run):
+    """Once the paddle has stopped (2.99 s; the run ends at 3.17 s), the water's kinetic energy is the wave's: half its
+    energy E = 8 / (3 sqrt 3) rho0 g H^(3/2) D^(3/2) (Munk 1949: at KdV order kinetic and potential alike), 5.40 J per
+    metre here, within 15 %: the amplitude test's 10 % of H carried through E ~ H^(3/2).  (The potential energy is no
+    test: the paddle's volume, lifted from D/2 to D, adds rho0 g V D / 2 = 40 J to the wave's 5.4 J, and the surface
+    settling 1 mm changes it by 3 J.)  Measured: MK 5.08 J (0.38 J of it the settling's at the paddle start), Adami at
+    h = 1.5 dx 5.47 J."""
+    model, rows, header = wave_run
+    c = model.case
+    assert rows[-1, 0] > model.wave.t_start + model.wave.duration
+    H = c.wave.height_ratio * D
+    half = 4.0 / (3.0 * 3.0**0.5) * c.physics.rho0 * c.physics.g * H**1.5 * D**1.5
+    assert rows[-1, header.index("kinetic")] == pytest.approx(half, rel=0.15)

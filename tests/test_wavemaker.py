@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+from scipy.integrate import quad
 
 from uprush.wavemaker import Goring
 
@@ -20,9 +21,15 @@ def test_trajectory_satisfies_eq17(H_over_D):
 def test_stroke_and_rest(H_over_D):
     D = 0.4
     w = Goring(H_over_D * D, D, t_start=1.0)
-    # Goring's stroke S = 2H/(kD); over Goring's duration theta ends at 3.8 + O(H/D e^-7.6),
-    # so the paddle covers S tanh(theta_end) = 99.9 % of S
-    assert w.stroke == pytest.approx(2 * w.H / (w.k * D))
+    # Goring's stroke S is the one that pushes out the wave's volume: D S = int H sech^2(k x) dx (= 2H/k),
+    # with k = sqrt(3H / (4 D^3)) of the Boussinesq solitary wave; over Goring's duration theta ends at
+    # 3.8 + O(H/D e^-7.6), so the paddle covers S tanh(theta_end) = 99.9 % of S, which is also the
+    # integral of its velocity
+    k = np.sqrt(3 * w.H / (4 * D**3))
+    volume, _ = quad(lambda x: w.H / np.cosh(k * x) ** 2, -40 / k, 40 / k)  # sech^2(40) ~ 1e-34
+    assert D * w.stroke == pytest.approx(volume, rel=1e-9)
+    pushed, _ = quad(lambda t: float(w.velocity(t)), w.t_start, w.t_start + w.duration, limit=200)
+    assert pushed == pytest.approx(w.travel, rel=1e-8)
     theta_end = w.theta(0.5 * w.duration)
     assert theta_end == pytest.approx(3.8, abs=1e-3)
     assert w.travel == pytest.approx(w.stroke * np.tanh(theta_end), rel=1e-12)

@@ -1,6 +1,6 @@
-"""Command line: ``uprush run``, ``uprush cases``, ``uprush show``.
+"""Command line: ``uprush run``, ``cases``, ``show`` (one case); ``study``, ``studies``, ``report`` (the paper's studies).
 
-Exit codes: 0 done, 2 bad input (case file, options, output directory: nothing was
+Exit codes: 0 done, 1 a study with a failed case (its other cases ran), 2 bad input (case file, options, output directory: nothing was
 written), 3 the run went unstable (``summary.json`` says why), 4 the output could not
 be written (disk full, permissions), 130 interrupted (a checkpoint was written; a second interrupt stops at once and keeps the last one).
 Errors print one line per problem and no traceback unless ``--debug``.

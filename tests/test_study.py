@@ -487,8 +487,10 @@ def test_against_law_divides_by_eq18_per_beach():
     from uprush import report
     from uprush.tank import runup_law
 
+    # the law's value that the lab data's note quotes (shared/validation/runup_law_check.md: R/d = 0.0861 at H/d = 0.0185
+    # on the 1:19.85 beach)
+    assert runup_law(0.0185, np.degrees(np.arctan(1 / 19.85))) == pytest.approx(0.0861, abs=5e-5)
     law = runup_law(0.2, 30.0)
-    assert law == pytest.approx(2.831 * (1 / np.tan(np.radians(30.0))) ** 0.5 * 0.2**1.25, rel=1e-12)
     rows = [dict(H_over_D=0.2, beta_deg=30.0, depth_m=0.4, R_over_D=0.9 * law, paper_R_over_D=1.3 * law,
                  breaking="none"),
             dict(H_over_D=0.1, beta_deg=30.0, depth_m=0.4, R_over_D=1.1 * runup_law(0.1, 30.0),

@@ -264,7 +264,7 @@ def parameter(s: _Study, out: Path, vfolder) -> str:
     if s.plan.skipped:
         md += ["", "Skipped (not resolvable at this spacing):", ""]
         md += [f"* `{label}`: {why}" for label, why in s.plan.skipped]
-    md += ["", _breaking_section(s, out)]
+    md += ["", _breaking_section(s)]
     if s.done:
         md += ["", f"![fig3]({_fig3(s, out)})", "", f"![fig4]({_fig4(s, out, md)})", "",
                f"![regimes]({_regime_map(s, out)})"]
@@ -414,7 +414,7 @@ def _regime_map(s, out):
     return _save(fig, out / f"regimes_{s.slug}.png")
 
 
-def _breaking_section(s, out) -> str:
+def _breaking_section(s) -> str:
     lines = ["Breaking thresholds found (smallest H/D that broke, per slope; criterion: overturning surface, "
              "see `uprush.breaking`):", ""]
     rows = []

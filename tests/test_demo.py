@@ -25,7 +25,7 @@ def demo(tmp_path_factory):
     "0.2788: mean 0.2753 (-14.5 %), two outside; 0.5.9's run was 0.2694 (-16.4 %) on the machine of 0.5.6 "
     "and 0.2767 (-14.1 %) on the AMD EPYC of 0.5.7, the same physics; 0.5.10's symmetric rate loop (pair_sums), which "
     "adds the same terms in another order, gives 0.2779 (-13.7 %) there, and 0.2700 (-16.2 %) with its chunks cut "
-    "contiguously"))
+    "contiguously; the same code on 2026-12-17's AVX-512 machine: 0.2694 (-16.4 %) with 2 threads, 0.2749 (-14.7 %) with 1"))
 def test_runup_matches_paper(demo):
     """R/D within 15 % of the paper's (3-D) 0.3221, the issue's tolerance.  Counted from the shoreline's own
     height when the paddle starts (1.4 cm up the beach, the MK bed-row creep: boundary) it is 0.24

@@ -349,7 +349,8 @@ def test_smoke_study_report(on_cluster):
     assert "  forecast: " not in log
     first = log.index("  [1/4] ")
     assert "  forecast of the 3 case(s) left: " in log[first:] and "timed by the 1 case(s) this run finished)" in log
-    assert "  forecast of the 1 case(s) left: " in log and "case(s) left" not in log[log.index("  [4/4] "):]
+    # (the last case may be done on disk before the third one's result comes back: then nothing is left to forecast)
+    assert "case(s) left" not in log[log.index("  [4/4] "):]
     first = (out / "report" / "report.md").read_text()
     res = CliRunner().invoke(app, ["report", str(out)])
     assert res.exit_code == 0, res.output

@@ -5,6 +5,7 @@ import json
 import pytest
 from typer.testing import CliRunner
 
+from conftest import solitary_wave_energy
 from uprush import case
 from uprush.cli import app
 
@@ -45,7 +46,7 @@ def test_water_nearly_at_rest_when_the_paddle_starts(demo):
     _, s = demo
     c = s["case"]
     D, H = c["tank"]["depth"], c["wave"]["height_ratio"] * c["tank"]["depth"]
-    energy = 8.0 / (3.0 * 3.0**0.5) * c["physics"]["rho0"] * c["physics"]["g"] * H**1.5 * D**1.5
+    energy = solitary_wave_energy(c["physics"]["rho0"], c["physics"]["g"], H, D)
     assert 0.0 <= s["kinetic_at_paddle_start_J"] < 0.01 * energy
 
 

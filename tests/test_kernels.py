@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
+from conftest import lattice_gradient
 from uprush.kernels import boundary_kernel, wendland_alpha, wendland_f, wendland_w
 
 
@@ -79,13 +80,5 @@ def test_lattice_gradient_of_a_linear_field(dim, h_factor):
     continuum.  At the production h = 1.3 dx it is 2.6 % (2-D) and 2.1 % (3-D) short, so a settled column
     needs a pressure gradient that much steeper than rho0 g (README, still water); at h = 1.5 dx within 0.3 %
     (0.9739, 0.9789; 0.9974, 1.0006)."""
-    dx = 0.02
-    h = h_factor * dx
-    alpha = wendland_alpha(dim, h)
-    k = np.arange(-6, 7) * dx
-    grids = [g.ravel() for g in np.meshgrid(*([k] * dim), indexing="ij")]
-    r = np.sqrt(sum(g**2 for g in grids))
-    F = np.array([wendland_f(ri, h, alpha) if ri > 0 else 0.0 for ri in r])
-    x = grids[0]
-    total = float(np.sum(x * F * (-x))) * dx**dim  # grad_i W_ij = F (r_i - r_j), r_i = 0
+    total = lattice_gradient(dim, h_factor)
     assert total == pytest.approx(LATTICE_GRADIENT[dim, h_factor], abs=5e-5)

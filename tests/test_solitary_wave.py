@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+from conftest import solitary_wave_energy
 from uprush import case
 from uprush.model import Model
 from uprush.simulation import Simulation
@@ -87,5 +88,5 @@ def test_kinetic_energy(wave_run):
     c = model.case
     assert rows[-1, 0] > model.wave.t_start + model.wave.duration
     H = c.wave.height_ratio * D
-    half = 4.0 / (3.0 * 3.0**0.5) * c.physics.rho0 * c.physics.g * H**1.5 * D**1.5
+    half = 0.5 * solitary_wave_energy(c.physics.rho0, c.physics.g, H, D)
     assert rows[-1, header.index("kinetic")] == pytest.approx(half, rel=0.15)

@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
+from conftest import lattice_gradient
 from uprush import case
 from uprush.model import Model
-from uprush.kernels import wendland_alpha, wendland_f
 from uprush.simulation import Simulation
 
 
@@ -54,20 +54,8 @@ def test_hydrostatic_pressure(settled, request):
     assert err.max() < 0.03, f"worst relative error {err.max():.3f}"
 
 
-def _lattice_gradient(h_factor: float) -> float:
-    """f = sum_j dx^2 (x_j - x_i) dW_ij/dx_i over a square 2-D lattice: the SPH derivative of x, 1 in the
-    continuum (test_kernels: 0.9739 at h = 1.3 dx, 0.9974 at 1.5 dx)."""
-    dx = 1.0
-    h = h_factor * dx
-    k = np.arange(-4, 5) * dx
-    x, z = (g.ravel() for g in np.meshgrid(k, k, indexing="ij"))
-    r = np.hypot(x, z)
-    F = np.array([wendland_f(ri, h, wendland_alpha(2, h)) if ri > 0 else 0.0 for ri in r])
-    return float(np.sum(x * F * -x)) * dx**2
-
-
 def test_hydrostatic_gradient_is_the_discrete_one(settled):
-    """Where the SPH gradient of a linear field is f (not 1: the lattice sum at h = 1.3 dx, ``_lattice_gradient``),
+    """Where the SPH gradient of a linear field is f (not 1: the lattice sum at h = 1.3 dx, ``conftest.lattice_gradient``),
     the settled water must carry a pressure gradient rho0 g / f to hold its weight: -dp/dz of the interior (a line
     fitted over the particles 1.5 dx above the floor to 2.5 dx below the surface, constant-depth section) is
     rho0 g / f within 1.3 %, half the 2.7 % by which 1/f and 1 differ at h = 1.3 dx, so that the test tells the
@@ -80,7 +68,7 @@ def test_hydrostatic_gradient_is_the_discrete_one(settled):
     z = model.pos[:, 2]
     sel &= (z > 1.5 * dx) & (z < D - 2.5 * dx)
     slope = -np.polyfit(z[sel], model.pressure()[sel], 1)[0] / (c.physics.rho0 * c.physics.g)
-    assert slope * _lattice_gradient(c.particles.h_factor) == pytest.approx(1.0, abs=0.013)
+    assert slope * lattice_gradient(2, c.particles.h_factor) == pytest.approx(1.0, abs=0.013)
 
 
 def test_water_at_rest(settled):

@@ -51,7 +51,8 @@ def _assert_same_run(a: Path, b: Path):
     mb, rb = _final_state(b)
     assert ma.keys() == mb.keys()
     for k in ma:
-        assert np.array_equal(ma[k], mb[k]), k  # bitwise: same steps, same arithmetic
+        # bitwise: same steps, same arithmetic (nan where a time has not happened, the first wall reflection's)
+        assert np.array_equal(ma[k], mb[k], equal_nan=np.issubdtype(np.asarray(ma[k]).dtype, np.floating)), k
     assert np.array_equal(ra, rb, equal_nan=True)
     sa, sb = (json.loads((d / "summary.json").read_text()) for d in (a, b))
     assert sa["status"] == sb["status"] == "completed"

@@ -29,7 +29,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import eos, pair_sums, wall_pressure
+from . import eos, pair_sums, wall_pressure, wall_reflection
 from . import params as P
 from .case import Case, resolve
 from .density_filter import shepard_density
@@ -112,6 +112,10 @@ class Model:
         self.nu_t_max = 0.0
         self.t = 0.0
         self.steps = 0
+        self.walls = wall_reflection.planes(self.tank, self.dim, self.tank.x_piston, 0.0)
+        self.reflections = 0  # fluid particles reflected at a wall plane so far (``wall_reflection``)
+        self.first_reflection_t = float("nan")
+        self.last_reflection = None  # (t, id, position, speed into the wall) of the fastest in the last step with any
         self.rebuilds = 0  # Verlet-list builds (diagnostic; not part of the state)
         self.nlist = self.wlist = self.flist = None  # Verlet lists (neighbours.VerletList)
         self.nhalf = None  # where each row of nlist reaches the targets j > i
@@ -130,7 +134,8 @@ class Model:
     def state(self) -> dict:
         """Everything a checkpoint needs to continue this model exactly."""
         d = {name: getattr(self, name) for name in self.STATE}
-        d.update(t=self.t, steps=self.steps, nu_t_max=self.nu_t_max)
+        d.update(t=self.t, steps=self.steps, nu_t_max=self.nu_t_max, reflections=self.reflections,
+                 first_reflection_t=self.first_reflection_t)
         if self.sps:
             d["tau"] = self.tau  # the SPS stress of the last midpoint, which the next predictor uses
         return d
@@ -147,6 +152,8 @@ class Model:
                 raise ValueError(f"checkpoint has {new.shape[0]} {name} rows, this case builds {old.shape[0]}")
             setattr(self, name, new)
         self.t, self.steps, self.nu_t_max = float(d["t"]), int(d["steps"]), float(d["nu_t_max"])
+        self.reflections = int(d.get("reflections", 0))  # checkpoints before 0.5.15 had none
+        self.first_reflection_t = float(d.get("first_reflection_t", float("nan")))
         if self.sps and "tau" in d:
             self.tau = np.asarray(d["tau"], dtype=float)
         self._index()
@@ -248,6 +255,18 @@ class Model:
             self.wpos, self.wvel, self.wpr, self.wrho, *self.wlist.rows, self.prm, self.pairbuf, self.drho, self.acc, self.nnb,
         )
 
+    def _reflect(self, t):
+        """Reflect the particles that got through a wall during the step ending at t (``wall_reflection``)."""
+        xp, up = self.paddle(t)
+        self.walls[2, wall_reflection.C] = xp - self.tank.wall_offset
+        self.walls[2, wall_reflection.UN] = up
+        n, i, speed = wall_reflection.reflect(self.pos, self.vel, self.walls, self.tank.height)
+        if n:
+            if not self.reflections:
+                self.first_reflection_t = t
+            self.reflections += n
+            self.last_reflection = (t, int(self.ids[i]), self.pos[i].round(4).tolist(), float(speed))
+
     def stable_dt(self) -> float:
         """CFL, force and viscous limits on the time step (from the last evaluation)."""
         h = self.prm[P.H]
@@ -290,6 +309,7 @@ class Model:
         self.pos = self.pos + dt * (self.vel + 0.5 * dt * self.acc)
         self.vel = self.vel + dt * self.acc
         self.rho = self.rho + dt * self.drho
+        self._reflect(t + dt)
         tau = self.resolved.settle_damping
         if tau > 0 and self.t < self.damping_until:
             self.vel *= np.exp(-dt / tau)

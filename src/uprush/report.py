@@ -119,7 +119,13 @@ class _Study:
         n = {s: sum(r["status"] == s for r in self.rows) for s in ("done", "failed", "running", "pending")}
         return (f"{len(self.rows)} cases: {n['done']} done, {n['failed']} failed, {n['running']} unfinished, "
                 f"{n['pending']} not run; {len(self.plan.skipped)} skipped as unresolved. {self.physics()}"
-                + self.made_by())
+                + self.made_by() + self.reflected())
+
+    def reflected(self) -> str:
+        """The finished cases in which a particle got through the wall force and was reflected (``wall_reflection``)."""
+        hit = [f"{r['label']} ({r['wall_reflections']})" for r in self.done if r.get("wall_reflections")]
+        return (" Particles reflected at a wall plane, having got through the wall force (times): " + ", ".join(hit) + "."
+                if hit else "")
 
     def made_by(self) -> str:
         """The uprush versions (commits) that ran the finished cases: a study reuses the results of earlier

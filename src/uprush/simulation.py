@@ -10,7 +10,7 @@ snapshots every ``output.snapshot_interval``; checkpoints every ``checkpoint_eve
 (simulated seconds or wall minutes, see ``checkpoint.Every``) and at the end.
 
 A run that goes unstable (non-finite values, density out of band, a collapsing
-time step, a particle leaving the domain) stops with ``InstabilityError`` saying
+time step, a particle leaving the domain, a wall that no longer holds the water) stops with ``InstabilityError`` saying
 when, where and what; ``summary.json`` then has ``status = "failed"`` and the
 reason, and ``last_good.vtu`` the particles at the last sample that passed every
 check.  SIGINT (Ctrl-C) or SIGTERM stops at the end of the current step with a checkpoint
@@ -42,6 +42,9 @@ CODE_COMMIT = output.git_commit()
 
 DENSITY_BAND = (0.8, 1.25)  # rho / rho0 outside this band is unphysical for a weakly compressible run
 DT_COLLAPSE = 1e-3  # dt below this fraction of the first step means the run is blowing up
+#: more reflections (``wall_reflection``) within one sample interval than this fraction of the fluid particles
+#: (and at least REFLECTIONS_MIN) mean the wall no longer holds the water: the run stops
+REFLECTION_FRACTION, REFLECTIONS_MIN = 1e-3, 10
 DEFAULT_CHECKPOINT = checkpoint.Every(10.0, "min")
 
 
@@ -93,6 +96,7 @@ class Simulation:
         self.checkpoint_every = checkpoint_every
         self.next_checkpoint = self._first_checkpoint() if checkpoint_every else None
         self._good = None  # (t, pos, vel, rho, ids) at the last sample that passed every check
+        self._reflections_checked = model.reflections  # the model's reflection count at the last sample
         self.profile_times = [profiles.model_time(ts, model.wave, tank, self.case.physics.g)
                               for ts in self.case.output.profile_t_star]
         self.next_profile = 0
@@ -128,6 +132,7 @@ class Simulation:
         if m.t >= m.wave.t_start:
             self.breaking.update(m.t, m.pos, m.nnb)
         self._check_walls()
+        self._check_reflections()
         self._good = (m.t, m.pos, m.vel, m.rho, m.ids)
         for cb in self.callbacks:
             cb(self)
@@ -172,6 +177,19 @@ class Simulation:
             self._fail("wall crossing", f"{bad.size} fluid particle(s) crossed a wall since t = {since:.4g} s; fastest "
                        f"id {m.ids[i]} at {m.pos[i].round(4).tolist()} with velocity {m.vel[i].round(3).tolist()} m/s "
                        f"(wall particles there at z = {float(t.wall_bed(x[i])):.4g} m); {hint}")
+
+    def _check_reflections(self):
+        """Stop if more particles got through the walls since the previous sample than ``REFLECTION_FRACTION`` of the
+        fluid (at least ``REFLECTIONS_MIN``): a wall that reflects that many no longer holds the water."""
+        m = self.model
+        new, self._reflections_checked = m.reflections - self._reflections_checked, m.reflections
+        if new > max(REFLECTIONS_MIN, REFLECTION_FRACTION * m.n_fluid):
+            t, i, pos, speed = m.last_reflection
+            since = self._good[0] if self._good else 0.0
+            hint = "lower time.cfl or raise physics.c0" if m.adami else "raise physics.wall_k_factor or lower time.cfl"
+            self._fail("wall crossing", f"{new} fluid particle reflections at the walls since t = {since:.4g} s (more than "
+                       f"{REFLECTION_FRACTION:g} of the {m.n_fluid} fluid particles): the wall force does not hold the "
+                       f"water; the last, at t = {t:.4g} s, id {i} at {pos}, hit the wall at {speed:.3g} m/s; {hint}")
 
     def _fail(self, quantity, detail):
         m = self.model
@@ -286,6 +304,21 @@ class Simulation:
         return (f"resumed on another numba thread count ({legs} threads): the same physics as an uninterrupted run, "
                 "but its sums differ in the last bits, so R/D and the maxima can land on another realisation of the "
                 "run (a few per cent); resume with the first leg's --threads to continue it bit for bit")
+
+    def reflection_caveat(self) -> str | None:
+        """What the wall reflections (``wall_reflection``) of this run mean, or None if there were none."""
+        m = self.model
+        if not m.reflections:
+            return None
+        last = ""
+        if m.last_reflection:  # not kept in a checkpoint: a resumed run knows it from its own reflections only
+            t, i, pos, speed = m.last_reflection
+            last = f"; the last at t = {t:.4g} s, id {i} at {pos}, {speed:.3g} m/s into the wall"
+        fix = "lower time.cfl or raise physics.c0" if m.adami else "raise physics.wall_k_factor"
+        return (f"{m.reflections} time(s) a fluid particle got through the wall force and was reflected at the wall "
+                f"plane (the first at t = {m.first_reflection_t:.4g} s{last}): the run is complete, but there the wall "
+                "held the water kinematically, "
+                f"not by its force; {fix} for a run without")
 
     def write_checkpoint(self):
         checkpoint.save(self.out_dir / checkpoint.FILENAME, self.model, self.state(), self.case.to_toml())
@@ -446,6 +479,8 @@ class Simulation:
             **self._maxima("omega_max"),
             "last_good_t_s": self._good[0] if self._good else None,
             "droplets_out_of_band_max": int(max((r[13] for r in self.rows), default=0)),
+            "wall_reflections": m.reflections,
+            "t_first_reflection_s": None if m.reflections == 0 else m.first_reflection_t,
             "breaking": self.breaking.regime(self.runup_body.t_R),  # the body of water's run-up time
             "t_break_s": self.breaking.t_break,
             "break_xz_m": self.breaking.where,
@@ -459,7 +494,7 @@ class Simulation:
             "runup_law_R_over_D": m.resolved.runup_law_R_over_D,
             "numba_threads": self.threads,
             "caveats": (case_mod.caveats(self.case, m.resolved, end_time=m.t) if status == "completed" else [])
-            + [c for c in (self.thread_caveat(),) if c],
+            + [c for c in (self.thread_caveat(), self.reflection_caveat()) if c],
             "resolved": m.resolved.as_dict(),
             "tank": {"l1": m.tank.l1, "l2": m.tank.l2, "width": m.tank.width if m.dim == 3 else None,
                      "height": m.tank.height, "x_toe": m.tank.x_toe, "x_shore": m.tank.x_shore,

@@ -361,7 +361,7 @@ def test_smoke_study_report(on_cluster):
     from uprush import __version__
     from uprush.simulation import CODE_COMMIT
 
-    assert f"Run by uprush {__version__} ({CODE_COMMIT}): 4 cases." in md  # which code made the numbers
+    assert f"Run by uprush {__version__} ({CODE_COMMIT}): 4 runs." in md  # which code made the numbers
     for png in ("fig3_runup_2d.png", "fig4_loglog_2d.png", "regimes_2d.png"):
         assert (out / "report" / png).stat().st_size > 5000
         assert png in md

@@ -71,6 +71,10 @@ class WaveSpec(_Section):
 class ParticleSpec(_Section):
     spacing: float = Field(0.02, gt=0.0, le=1.0, description="initial particle spacing dx (m)")
     h_factor: float = Field(1.3, ge=1.0, le=2.0, description="smoothing length h / dx")
+    realisation: int = Field(
+        0, ge=0, le=1_000_000, description="0: the fluid lattice as built; k > 0: every fluid particle moved by up "
+        "to 1e-6 dx (seed k; Model.REALISATION_SHIFT), another realisation of the same physics",
+    )
 
 
 class PhysicsSpec(_Section):

@@ -212,6 +212,10 @@ def study(
     settings: Optional[list[str]] = typer.Option(None, "--set", help="override for every case, section.key=value "
                                                  "(repeatable, TOML values), e.g. physics.walls=adami; kept in "
                                                  "DIR/study.toml with the study's own [set]"),
+    realisations: Optional[int] = typer.Option(None, "--realisations", "-n", min=1, max=100, help="run every chosen "
+                                               "case N times, realisation 0 (the lattice as built) and 1 .. N-1 "
+                                               "(particles.realisation, labels <label>_r<k>); the report gives their "
+                                               "mean and spread [default: as the store last ran, else the study's]"),
     progress: bool = typer.Option(True, help="show the study progress bar"),
     forecast: bool = typer.Option(False, "--forecast", help="print each chosen case's size and, timed by the "
                                   "finished cases of DIR, its wall time and the study's; run nothing"),
@@ -250,9 +254,10 @@ def study(
             _fail(2, str(err))
         spec, where = study_mod.load(name)
         spec = study_mod.with_settings(spec, settings or [])
+        out = out or Path("runs") / f"{spec.name}-{dim}d"
+        spec = study_mod.with_realisations(spec, realisations, out, dim)
         plan = study_mod.plan(spec, dim, where)
         chosen = study_mod.select(plan, only or [])  # a pattern that matches nothing fails before any work
-        out = out or Path("runs") / f"{spec.name}-{dim}d"
         if forecast:
             from . import forecast as forecast_mod
 

@@ -93,6 +93,8 @@ class Model:
 
         n = len(self.tank.fluid_pos)
         self.pos = self.tank.fluid_pos.copy()
+        if case.particles.realisation:
+            self.pos += self.realisation_shift(case.particles.realisation, n, self.dim, dx)
         self.vel = np.zeros((n, 3))
         self.rho = self.tank.fluid_rho.copy()
         self.ids = np.arange(n)
@@ -122,6 +124,20 @@ class Model:
         self.pairbuf = None  # per-thread sums of the symmetric pair loops (pair_sums)
         self._rebuild()
         self.evaluate(self.pos, self.vel, self.rho, self.t)
+
+    #: largest displacement of a fluid particle from the lattice in a realisation k > 0, a fraction of dx
+    REALISATION_SHIFT = 1e-6
+
+    @classmethod
+    def realisation_shift(cls, k: int, n: int, dim: int, dx: float) -> np.ndarray:
+        """Displacements of realisation k (``particles.realisation``): uniform in +-REALISATION_SHIFT dx per
+        coordinate (y = 0 in 2-D), seed k.  Far below any physical length, far above round-off: SPH particles
+        are chaotic, so a run-up gauge that follows one particle, or a maximum, lands elsewhere (a few per
+        cent of R/D), as a change of thread count or CPU does; an ensemble of k says how far."""
+        shift = cls.REALISATION_SHIFT * dx * np.random.default_rng(k).uniform(-1.0, 1.0, (n, 3))
+        if dim == 2:
+            shift[:, 1] = 0.0
+        return shift
 
     # -- state ------------------------------------------------------------
     #: arrays that, with t, steps and nu_t_max, determine every later step bit for bit: the

@@ -36,7 +36,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from . import __version__, output, richardson, validation  # noqa: E402
+from . import __version__, ensemble, output, richardson, validation  # noqa: E402
 from . import case as case_mod  # noqa: E402
 from . import study as study_mod  # noqa: E402
 from .breaking import grilli_limit, grilli_type, runup_breaking_limit, slope_parameter, washback_limit  # noqa: E402
@@ -101,7 +101,8 @@ class _Study:
         self.dir = d
         self.spec, self.dim = study_mod.read_study_file(d)
         self.plan = study_mod.plan(self.spec, self.dim, where=d)
-        self.rows = [study_mod.row(p, study_mod.case_dir(d, p)) for p in self.plan.cases]
+        self.runs = [study_mod.row(p, study_mod.case_dir(d, p)) for p in self.plan.cases]  # one per realisation
+        self.rows = ensemble.merge(self.runs)  # one per case: the mean of its finished realisations
         self.done = [r for r in self.rows if r["status"] == "done"]
         self.tag = f"{self.dim}-D"  # in headings and figure titles
         self.slug = f"{self.dim}d"  # in figure file names
@@ -119,11 +120,23 @@ class _Study:
         n = {s: sum(r["status"] == s for r in self.rows) for s in ("done", "failed", "running", "pending")}
         return (f"{len(self.rows)} cases: {n['done']} done, {n['failed']} failed, {n['running']} unfinished, "
                 f"{n['pending']} not run; {len(self.plan.skipped)} skipped as unresolved. {self.physics()}"
-                + self.made_by() + self.reflected())
+                + self.made_by() + self.reflected() + self.realisations())
+
+    def realisations(self) -> str:
+        """How many runs each case's numbers average (``ensemble``), where the study runs more than one."""
+        if self.spec.realisations == 1 and all(r["realisations_planned"] == 1 for r in self.rows):
+            return ""
+        done = [r["realisations"] for r in self.done]
+        failed = sum(r["realisations_failed"] for r in self.rows)
+        lo, hi = min(done, default=0), max(done, default=0)
+        return (f" Each case's numbers are the mean of its finished realisations (particles.realisation 0 .. "
+                f"{self.spec.realisations - 1}; {lo if lo == hi else f'{lo}-{hi}'} per case"
+                + (f"; {failed} realisation(s) failed" if failed else "") + ").")
 
     def reflected(self) -> str:
         """The finished cases in which a particle got through the wall force and was reflected (``wall_reflection``)."""
-        hit = [f"{r['label']} ({r['wall_reflections']})" for r in self.done if r.get("wall_reflections")]
+        hit = [f"{r['label']} ({r['wall_reflections']})" for r in self.runs
+               if r["status"] == "done" and r.get("wall_reflections")]
         return (" Particles reflected at a wall plane, having got through the wall force (times): " + ", ".join(hit) + "."
                 if hit else "")
 
@@ -131,13 +144,13 @@ class _Study:
         """The uprush versions (commits) that ran the finished cases: a study reuses the results of earlier
         versions for an unchanged case, and a change of physics between them shows here."""
         made: dict[str, int] = {}
-        for r in self.rows:
+        for r in self.runs:
             if r["status"] == "done":
                 v = f"{r.get('uprush_version') or 'unrecorded'} ({r.get('uprush_commit') or '?'})"
                 made[v] = made.get(v, 0) + 1
         if not made:
             return ""
-        return " Run by uprush " + ", ".join(f"{v}: {k} case{'s' if k > 1 else ''}" for v, k in sorted(made.items())) + "."
+        return " Run by uprush " + ", ".join(f"{v}: {k} run{'s' if k > 1 else ''}" for v, k in sorted(made.items())) + "."
 
     def physics(self) -> str:
         """The wall model, density diffusion (and filter) and settling wait of the study's cases (they change every number);
@@ -200,15 +213,26 @@ def convergence(s: _Study, out: Path, vfolder) -> str:
     table = [[r["spacing_m"], r["n_fluid"] + r["n_wall"], r.get("paper_n_particles"), r["wall_s_per_sim_s"],
               r.get("paper_wall_s_per_sim_s"), r["R_over_D"], r["R_over_D_rest"], r["R_over_D_body"],
               r.get("paper_R_over_D"), e[0], pe[0], e[1], pe[1]] for r, e, pe in zip(rows, ours, papers)]
-    md.append(_md_table(["Δ (m)", "particles", "paper", "wall s / sim s", "paper (GPU)", "R/D", "R/D from rest",
-                         "R/D body", "paper R/D", "error vs finest %", "paper", "error vs next finer %", "paper"], table))
+    header = ["Δ (m)", "particles", "paper", "wall s / sim s", "paper (GPU)", "R/D", "R/D from rest",
+              "R/D body", "paper R/D", "error vs finest %", "paper", "error vs next finer %", "paper"]
+    ensembles = any(r["realisations_planned"] > 1 for r in rows)
+    if ensembles:  # the spread of the realisations beside their mean
+        header[6:6] = ["runs", "R/D sd", "R/D of each run"]
+        for row_, r in zip(table, rows):
+            row_[6:6] = [r["realisations"], r["R_over_D_sd"], ", ".join(f"{v:.4f}" for v in r["R_over_D_values"])]
+    md.append(_md_table(header, table))
     if len(rows) >= 2:
-        change = abs(_rel(rows[-2]["R_over_D"], rows[-1]["R_over_D"]))
-        change_rest = abs(_rel(rows[-2]["R_over_D_rest"], rows[-1]["R_over_D_rest"]) or float("nan"))
+        a, b = rows[-2], rows[-1]
+        change = abs(_rel(a["R_over_D"], b["R_over_D"]))
+        change_rest = abs(_rel(a["R_over_D_rest"], b["R_over_D_rest"]) or float("nan"))
         which = ("the two finest levels" if len(rows) == len(s.rows) else
                  f"the two finest levels run ({len(rows)} of the study's {len(s.rows)})")
+        se = ensemble.difference_error(a, b)
+        noise = ("" if se is None else
+                 f", the means of {a['realisations']} and {b['realisations']} realisations: the standard error of the "
+                 f"difference is {100 * se / b['R_over_D']:.2f} %")
         md += ["", f"R/D changes by **{change:.2f} %** ({change_rest:.2f} % from rest) between {which} "
-               f"(Δ = {rows[-2]['spacing_m']:g} and {rows[-1]['spacing_m']:g} m; acceptance < 3 %). Wall time is this "
+               f"(Δ = {a['spacing_m']:g} and {b['spacing_m']:g} m; acceptance < 3 %{noise}). Wall time is this "
                "run's machine, the paper's a Tesla M2075 GPU; particle counts include wall particles.", "", REST_NOTE, "",
                BODY_NOTE]
     ext = _richardson(rows)
@@ -219,7 +243,11 @@ def convergence(s: _Study, out: Path, vfolder) -> str:
                "Richardson extrapolation of the three finest levels: none, the results oscillate or fit no "
                "order in [0.1, 10] (not in the asymptotic range)."]
     fig, ax = plt.subplots(figsize=(5, 3.5))
-    ax.plot([r["spacing_m"] for r in rows], [r["R_over_D"] for r in rows], "o-", label=f"uprush {s.tag}")
+    if ensembles:
+        ax.errorbar([r["spacing_m"] for r in rows], [r["R_over_D"] for r in rows], capsize=3, fmt="o-",
+                    yerr=[r["R_over_D_sd"] or 0.0 for r in rows], label=f"uprush {s.tag}, mean ± sd of the runs")
+    else:
+        ax.plot([r["spacing_m"] for r in rows], [r["R_over_D"] for r in rows], "o-", label=f"uprush {s.tag}")
     pr = [(r["spacing_m"], r.get("paper_R_over_D")) for r in rows if r.get("paper_R_over_D")]
     if pr:
         ax.plot(*zip(*pr), "s--", mfc="none", label="Shadloo et al. (3-D)")
@@ -543,8 +571,16 @@ def bp4(s: _Study, out: Path, vfolder) -> str:
         table.append([r["H_over_D"], _h_over_dx(r), r["R_over_D"], r["R_over_D_rest"],
                       r["R_over_D_body"], near, interp, _rel(r["R_over_D"], near), _rel(r["R_over_D_rest"], near),
                       _rel(r["R_over_D_body"], near), r["breaking"]])
-    md.append(_md_table(["H/d", "H/Δ", "R/d", "R/d from rest", "R/d body", "lab (±0.01)", "lab (interpolated)", "diff %",
-                         "diff % from rest", "diff % body", "breaking"], table))
+    header = ["H/d", "H/Δ", "R/d", "R/d from rest", "R/d body", "lab (±0.01)", "lab (interpolated)", "diff %",
+              "diff % from rest", "diff % body", "breaking"]
+    done = sorted(s.done, key=lambda r: r["H_over_D"])
+    if any(r["realisations_planned"] > 1 for r in done):  # the spread of the realisations beside their mean
+        header[3:3] = ["runs", "R/d sd", "diff % standard error"]
+        for row_, r in zip(table, done):
+            se = ensemble.standard_error(r)
+            lab_r = row_[5] or row_[6]  # the lab's R/d (within 0.01 of H/d, else interpolated), before the insert
+            row_[3:3] = [r["realisations"], r["R_over_D_sd"], None if se is None else 100 * se / lab_r]
+    md.append(_md_table(header, table))
     md += ["", REST_NOTE, "", BODY_NOTE]
     fig, ax = plt.subplots(figsize=(6, 4))
     for flag, m, label in ((0, "o", "lab, non-breaking"), (1, "x", "lab, breaking")):
@@ -596,7 +632,8 @@ def _profiles(s, r, prof: Path, labp, out) -> str:
     axes[-1].set_xlabel("x/d (from the initial shoreline, offshore positive)")
     fig.suptitle(f"BP4 free surface, H/d = {r['H_over_D']:g} ({s.tag})", fontsize=10)
     name = _save(fig, out / f"bp4_profiles_Hd{r['H_over_D']:g}_{s.slug}.png")
-    return "\n".join([f"Free-surface profiles, H/d = {r['H_over_D']:g} (RMS of η/d at the lab points the model's profile spans; where it has no water on the beach, its surface is the dry bed):", "",
+    one = f", of realisation {r.get('realisation') or 0}, one run of {r['realisations']}" if r.get("realisations", 1) > 1 else ""
+    return "\n".join([f"Free-surface profiles, H/d = {r['H_over_D']:g}{one} (RMS of η/d at the lab points the model's profile spans; where it has no water on the beach, its surface is the dry bed):", "",
                       _md_table(["t*", "lab points", "used", "RMS error (η/d)"], rows), "", f"![profiles]({name})"])
 
 
@@ -634,7 +671,7 @@ def dimensions(pairs, limit=None) -> list[str]:
 
 # Fields two runs of one case may differ in and still be the same physics: the name, and how often
 # particle snapshots are written (no result changes); across dimensions also the spacing and the tank width.
-SAME_PHYSICS_BUT = ("name", "output.snapshot_interval")
+SAME_PHYSICS_BUT = ("name", "output.snapshot_interval", "particles.realisation")
 ACROSS_DIMENSIONS = SAME_PHYSICS_BUT + ("dim", "particles.spacing", "tank.width")
 ACROSS_SPACINGS = SAME_PHYSICS_BUT + ("particles.spacing",)
 

@@ -54,7 +54,7 @@ from .runup import rest_referenced
 
 STUDY_FILE = "study.toml"
 TABLE_COLUMNS = [
-    "label", "key", "status", "dim", "H_over_D", "beta_deg", "depth_m", "spacing_m", "viscosity", "n_fluid", "n_wall",
+    "label", "group", "realisation", "key", "status", "dim", "H_over_D", "beta_deg", "depth_m", "spacing_m", "viscosity", "n_fluid", "n_wall",
     "R_over_D", "t_runup_s", "R_over_D_rest", "R_over_D_body", "shoreline_rest_offset_m", "runup_law_R_over_D", "u_max", "t_u_max_s", "omega_max", "t_omega_max_s", "breaking",
     "t_break_s", "wall_reflections", "steps", "sim_time_s", "wall_s", "wall_s_per_sim_s", "particle_steps_per_s", "error",
     "uprush_version", "uprush_commit",
@@ -83,6 +83,8 @@ class StudySpec(_Strict):
     dim3: dict[str, Any] = Field(default_factory=dict)
     grid: dict[str, list[Any]] = Field(default_factory=dict, description="'section.key' = [values]")
     case: list[StudyCase] = Field(default_factory=list)
+    realisations: int = Field(1, ge=1, le=100, description="runs of every case, realisation 0 (the lattice as "
+                              "built) and 1, 2, ... (particles.realisation): the report gives their mean and spread")
 
 
 class StudyError(ValueError):
@@ -98,6 +100,14 @@ class PlannedCase:
     label: str
     case: case_mod.Case
     paper: dict = field(default_factory=dict)
+    group: str = ""  #: the label of the case whose realisation this is (its own label for realisation 0)
+
+    def __post_init__(self):
+        self.group = self.group or self.label
+
+    @property
+    def realisation(self) -> int:
+        return self.case.particles.realisation
 
     @property
     def key(self) -> str:
@@ -153,6 +163,23 @@ def with_settings(spec: StudySpec, settings: list[str]) -> StudySpec:
                                    "dim3": {**spec.dim3, **extra}, "case": cases})
 
 
+def with_realisations(spec: StudySpec, n: int | None, out: Path, dim: int) -> StudySpec:
+    """The study with ``n`` realisations of every case; without ``n``, as many as the store at ``out`` last ran
+    (its study file), else the study's own number."""
+    if n is None:
+        stored = Path(out) / STUDY_FILE
+        if not stored.exists():
+            return spec
+        try:
+            old, old_dim = read_study_file(out)
+        except (ValueError, KeyError, OSError):
+            return spec  # not a study of this uprush: ``check_store`` says so
+        if old.name != spec.name or old_dim != dim:
+            return spec
+        n = old.realisations
+    return spec.model_copy(update={"realisations": n})
+
+
 def _label(settings: dict) -> str:
     short = {"wave.height_ratio": "HD", "tank.beach_angle_deg": "beta", "tank.depth": "D",
              "particles.spacing": "dx", "physics.viscosity": ""}
@@ -205,6 +232,7 @@ def plan(spec: StudySpec, dim: int = 2, where: Path | None = None) -> Plan:
                 skipped.append((label, "; ".join(unresolved)))
             else:
                 planned.append(PlannedCase(label, c, dict(entry.paper)))
+    planned = [q for p in planned for q in realisations(p, spec.realisations)]
     labels = [p.label for p in planned] + [lab for lab, _ in skipped]
     dupes = sorted({lab for lab in labels if labels.count(lab) > 1})
     if dupes:
@@ -212,6 +240,16 @@ def plan(spec: StudySpec, dim: int = 2, where: Path | None = None) -> Plan:
     if problems:
         raise StudyError(problems)
     return Plan(planned, skipped)
+
+
+def realisations(p: PlannedCase, n: int) -> list[PlannedCase]:
+    """The case and its realisations 1 .. n - 1 (``particles.realisation``, labelled ``<label>_r<k>``); a case that
+    sets its own realisation is run as it is."""
+    if n == 1 or p.realisation:
+        return [p]
+    return [p] + [PlannedCase(f"{p.label}_r{k}", p.case.model_copy(update={
+        "particles": p.case.particles.model_copy(update={"realisation": k})}), dict(p.paper), group=p.label)
+        for k in range(1, n)]
 
 
 def _override(base: case_mod.Case, settings: dict, name: str) -> case_mod.Case:
@@ -229,15 +267,18 @@ def _override(base: case_mod.Case, settings: dict, name: str) -> case_mod.Case:
 # -- the results store ---------------------------------------------------------
 
 def select(plan_: Plan, patterns: list[str]) -> list[PlannedCase]:
-    """The planned cases whose label matches any of the shell patterns (all cases without patterns);
-    a pattern that matches no case raises ``StudyError`` listing the labels."""
+    """The planned cases whose label, or the label of the case they are a realisation of, matches any of the
+    shell patterns (all cases without patterns); a pattern that matches no case raises ``StudyError`` listing
+    the labels."""
     if not patterns:
         return list(plan_.cases)
     labels = [p.label for p in plan_.cases]
     unmatched = [pat for pat in patterns if not fnmatch.filter(labels, pat)]
     if unmatched:
-        raise StudyError([f"--only {pat!r} matches no case; allowed labels: {', '.join(labels)}" for pat in unmatched])
-    return [p for p in plan_.cases if any(fnmatch.fnmatchcase(p.label, pat) for pat in patterns)]
+        groups = sorted({p.group for p in plan_.cases})
+        raise StudyError([f"--only {pat!r} matches no case; allowed labels: {', '.join(groups)}" for pat in unmatched])
+    return [p for p in plan_.cases if any(fnmatch.fnmatchcase(p.label, pat) or fnmatch.fnmatchcase(p.group, pat)
+                                          for pat in patterns)]
 
 
 def case_dir(out: Path, p: PlannedCase) -> Path:
@@ -345,7 +386,8 @@ def read_study_file(out: Path) -> tuple[StudySpec, int]:
 def row(p: PlannedCase, d: Path) -> dict:
     """One table row: the varied parameters, the paper's numbers and the summary."""
     c = p.case
-    r = {"label": p.label, "key": p.key, "status": case_status(d), "dim": c.dim, "H_over_D": c.wave.height_ratio,
+    r = {"label": p.label, "group": p.group, "realisation": p.realisation, "key": p.key, "status": case_status(d),
+         "dim": c.dim, "H_over_D": c.wave.height_ratio,
          "beta_deg": c.tank.beach_angle_deg, "depth_m": c.tank.depth, "spacing_m": c.particles.spacing,
          "viscosity": c.physics.viscosity}
     s = {}

@@ -4,7 +4,7 @@ VENV ?= .venv
 BIN = $(VENV)/bin
 CORES ?= $(shell $(PY) -c 'import os; print(os.cpu_count() or 1)')
 
-.PHONY: demo test bench setup validate validate-3d validate-fine
+.PHONY: demo test bench setup validate validate-3d validate-fine validate-realisations
 
 $(BIN)/uprush: pyproject.toml
 	$(PY) -m venv $(VENV)
@@ -49,4 +49,14 @@ validate-fine: setup ## Table 2's 11 acceptance cases at Delta = 0.01 m into run
 	-$(BIN)/uprush study parameter --set particles.spacing=0.01 --only 'HD0.2_*' --only 'HD0.25_*' \
 		--only 'HD0.3_beta20*' --only 'HD0.35_*' --only 'HD0.4_*' \
 		--out runs/validate/parameter-2d-dx0.01 --no-progress
+	$(BIN)/uprush report runs/validate
+
+# more realisations of the runs `make validate` made (its runs are realisation 0, not re-run): Table 1 three per level,
+# BP4 H/d = 0.3 five, Table 2's acceptance set three (47 min of runs on 2 cores in 0.5.15); the report then gives every
+# case the mean of its runs, with their spread (README: Studies, Realisations)
+validate-realisations: setup ## Table 1 x3, BP4 H/d 0.3 x5, Table 2's acceptance set x3 into runs/validate, then the report
+	-$(BIN)/uprush study convergence --dim 2 --realisations 3 --out runs/validate/convergence-2d --no-progress
+	-$(BIN)/uprush study bp4 --dim 2 --realisations 5 --only Hd0.3 --out runs/validate/bp4-2d --no-progress
+	-$(BIN)/uprush study parameter --dim 2 --realisations 3 --only 'HD0.2_*' --only 'HD0.25_*' \
+		--only 'HD0.3_beta20*' --only 'HD0.35_*' --only 'HD0.4_*' --out runs/validate/parameter-2d --no-progress
 	$(BIN)/uprush report runs/validate

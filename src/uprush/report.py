@@ -276,8 +276,13 @@ def parameter(s: _Study, out: Path, vfolder) -> str:
         table.append([r["H_over_D"], r["beta_deg"], r["depth_m"], r["spacing_m"], h_dx, r["R_over_D"],
                       r["R_over_D_rest"], r["paper_R_over_D"], d, runup_law(r["H_over_D"], r["beta_deg"]),
                       r["breaking"], r["status"]])
-    md.append(_md_table(["H/D", "β (°)", "D (m)", "Δ (m)", "H/Δ", "R/D", "R/D from rest", "paper R/D", "diff %",
-                         "law (Eq. 18)", "breaking", "status"], table))
+    header = ["H/D", "β (°)", "D (m)", "Δ (m)", "H/Δ", "R/D", "R/D from rest", "paper R/D", "diff %", "law (Eq. 18)",
+              "breaking", "status"]
+    if any(r["realisations_planned"] > 1 for r in t2):  # the spread of the realisations beside their mean
+        header[6:6] = ["runs", "R/D sd"]
+        for row_, r in zip(table, t2):
+            row_[6:6] = [r["realisations"], r.get("R_over_D_sd")]
+    md.append(_md_table(header, table))
     md += ["", REST_NOTE]
     if diffs:
         d = np.array([a for a, _ in diffs])

@@ -23,13 +23,16 @@ def test_a_realisation_moves_the_lattice_by_a_millionth_of_a_spacing():
     """Realisation 0 is the lattice as built; k > 0 moves each fluid particle by at most 1e-6 dx per coordinate (and
     at least half of that for some), never across the tank in 2-D (y = 0); the same k gives the same shift, another k
     another one."""
-    lattice = _model(0).pos
+    def by_id(m):
+        return m.pos[np.argsort(m.ids)]  # the model sorts its particles by cell
+
+    lattice = by_id(_model(0))
     dx = TINY["particles"]["spacing"]
-    shift = _model(3).pos - lattice
+    shift = by_id(_model(3)) - lattice
     assert np.abs(shift).max() <= 1e-6 * dx * (1 + 1e-9) and np.abs(shift).max() > 0.5e-6 * dx
     assert not shift[:, 1].any()
-    np.testing.assert_array_equal(_model(3).pos, lattice + shift)
-    assert not np.array_equal(_model(4).pos, _model(3).pos)
+    np.testing.assert_array_equal(by_id(_model(3)), lattice + shift)
+    assert not np.array_equal(by_id(_model(4)), lattice + shift)
 
 
 def test_realisations_are_other_draws_of_the_same_run_up():
@@ -85,12 +88,20 @@ def test_a_study_plans_realisations_of_every_case_and_keeps_the_first_in_its_sto
 
 
 def test_the_store_remembers_its_realisations(tmp_path):
+    """A store keeps the most realisations it was asked for in its plan (table, report); a run makes those asked."""
     spec, where = study.load("convergence")
     out = tmp_path / "s"
     study.claim(out, spec.model_copy(update={"realisations": 4}), 2, where)
-    assert study.with_realisations(spec, None, out, 2).realisations == 4
-    assert study.with_realisations(spec, 2, out, 2).realisations == 2
-    assert study.with_realisations(spec, None, tmp_path / "new", 2).realisations == 1
+    planned, run = study.with_realisations(spec, None, out, 2)
+    assert (planned.realisations, run) == (4, 1)  # a run without --realisations runs realisation 0, lists all four
+    planned, run = study.with_realisations(spec, 2, out, 2)
+    assert (planned.realisations, run) == (4, 2)
+    planned, run = study.with_realisations(spec, 6, out, 2)
+    assert (planned.realisations, run) == (6, 6)
+    planned, run = study.with_realisations(spec, None, tmp_path / "new", 2)
+    assert (planned.realisations, run) == (1, 1)
+    three = study.plan(spec.model_copy(update={"realisations": 3}), 2, where)
+    assert [p.label for p in study.select(three, ["dx0.01"], 2)] == ["dx0.01", "dx0.01_r1"]
 
 
 def test_report_of_realisations(tmp_path):

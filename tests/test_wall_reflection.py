@@ -36,7 +36,7 @@ def test_specular_reflection_off_every_wall(dim):
         vel.append(v - (abs(v @ n) + 0.5 + un) * n)  # into the wall, faster than it
     pos, vel = np.array(pos), np.array(vel)
     vel0 = vel.copy()
-    count, worst, speed = reflect(pos, vel, walls, tank.height)
+    count, worst, speed = reflect(pos, vel, walls, tank.height, tank.x_end)
     assert count == len(walls)
     for k, (n, c, un) in enumerate(zip(walls[:, :3], walls[:, 3], walls[:, 4])):
         assert n @ pos[k] - c == pytest.approx(1e-3, abs=1e-12)
@@ -49,15 +49,15 @@ def test_specular_reflection_off_every_wall(dim):
 
 
 def test_particles_in_the_water_or_over_the_tank_are_untouched():
-    """No particle of the settled lattice lies behind a wall plane; one above the top of the tank (overtopping, which
-    the simulation diagnoses) is left where it is."""
+    """No particle of the settled lattice lies behind a wall plane; one above the top of the tank or past the end of
+    the beach (overtopping, which the simulation diagnoses) is left where it is."""
     model = _tank(2)
     pos, vel = model.pos.copy(), model.vel.copy() + 0.3
-    assert reflect(pos, vel, model.walls, model.tank.height)[0] == 0
+    assert reflect(pos, vel, model.walls, model.tank.height, model.tank.x_end)[0] == 0
     np.testing.assert_array_equal(pos, model.pos)
-    over = np.array([[model.tank.x_end + 0.1, 0.0, model.tank.height + 0.01]])
-    v = np.array([[1.0, 0.0, -1.0]])
-    assert reflect(over, v, model.walls, model.tank.height)[0] == 0
+    for over in ([model.tank.x_end - 0.1, 0.0, model.tank.height + 0.01], [model.tank.x_end + 0.1, 0.0, 0.5]):
+        v = np.array([[1.0, 0.0, -1.0]])
+        assert reflect(np.array([over]), v, model.walls, model.tank.height, model.tank.x_end)[0] == 0
 
 
 def test_a_particle_shot_through_the_floor_stays_in_the_tank():
@@ -91,3 +91,36 @@ def test_a_wall_that_cannot_hold_the_water_stops_the_run():
     d = err.value.diagnosis
     assert d["quantity"] == "wall crossing"
     assert "reflections" in d["detail"] and "wall_k_factor" in d["detail"]
+
+
+@pytest.mark.parametrize("dim, walls", [(2, "monaghan-kajtar"), (3, "monaghan-kajtar"), (2, "adami")])
+def test_the_planes_are_those_of_the_wall_particles(dim, walls):
+    """Independently of ``planes``: every floor, beach, piston and side-wall particle the tank lays lies on one of the
+    planes (to 1e-9 m; MK walls are continued past the corners, behind the other walls) or, for Adami's outer layers,
+    behind them; every fluid particle lies in front of all of them by at least a quarter spacing."""
+    model = _tank(dim, physics={**TINY["physics"], "walls": walls})
+    w = model.walls
+    s_wall = model.wpos @ w[:, :3].T - w[:, 3]  # signed distance of each wall particle from each plane
+    inner = np.abs(s_wall).min(axis=1) < 1e-9
+    assert inner.sum() > 0.5 * len(model.wpos) if walls == "monaghan-kajtar" else inner.sum() > 0.2 * len(model.wpos)
+    assert (s_wall.min(axis=1)[~inner] < 0).all()  # the rest: behind a wall, none floating in the water
+    s_fluid = model.pos @ w[:, :3].T - w[:, 3]
+    assert s_fluid.min() > 0.25 * TINY["particles"]["spacing"]
+
+
+def test_a_particle_behind_the_moving_piston_comes_back_with_it():
+    """Mid-stroke, a particle 1 mm behind the piston, slower than it, is put 1 mm in front and given the velocity
+    2 u_p - u (its velocity relative to the piston reversed)."""
+    model = _tank(2)
+    t = model.wave.t_start + 0.5 * model.wave.duration
+    xp, up = model.paddle(t)
+    assert up > 0.05
+    flat = model.pos[:, 0] < model.tank.x_toe - 0.1  # the water the paddle has pushed: moved with it, none behind it
+    model.pos[flat, 0] += xp - model.tank.x_piston
+    i = int(np.argmin(model.pos[:, 0]))
+    model.pos[i, 0] = xp - model.tank.wall_offset - 1e-3
+    model.vel[i] = [0.2 * up, 0.0, 0.0]
+    model._reflect(t)
+    assert model.pos[i, 0] == pytest.approx(xp - model.tank.wall_offset + 1e-3, abs=1e-12)
+    assert model.vel[i, 0] == pytest.approx(1.8 * up, rel=1e-12)
+    assert model.reflections == 1 and model.first_reflection_t == t

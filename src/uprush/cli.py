@@ -215,7 +215,8 @@ def study(
     realisations: Optional[int] = typer.Option(None, "--realisations", "-n", min=1, max=100, help="run every chosen "
                                                "case N times, realisation 0 (the lattice as built) and 1 .. N-1 "
                                                "(particles.realisation, labels <label>_r<k>); the report gives their "
-                                               "mean and spread [default: as the store last ran, else the study's]"),
+                                               "mean and spread; the store keeps the most ever asked in its table "
+                                               "and report [default: the study's, 1 for the built-in ones]"),
     progress: bool = typer.Option(True, help="show the study progress bar"),
     forecast: bool = typer.Option(False, "--forecast", help="print each chosen case's size and, timed by the "
                                   "finished cases of DIR, its wall time and the study's; run nothing"),
@@ -255,9 +256,9 @@ def study(
         spec, where = study_mod.load(name)
         spec = study_mod.with_settings(spec, settings or [])
         out = out or Path("runs") / f"{spec.name}-{dim}d"
-        spec = study_mod.with_realisations(spec, realisations, out, dim)
+        spec, runs = study_mod.with_realisations(spec, realisations, out, dim)
         plan = study_mod.plan(spec, dim, where)
-        chosen = study_mod.select(plan, only or [])  # a pattern that matches nothing fails before any work
+        chosen = study_mod.select(plan, only or [], runs)  # a pattern that matches nothing fails before any work
         if forecast:
             from . import forecast as forecast_mod
 
@@ -279,7 +280,7 @@ def study(
         signal.signal(signal.SIGTERM, signal.default_int_handler)  # a batch system's TERM stops it like Ctrl-C
         try:
             rows = sweep.run(out, plan, opts, checkpoint_every=checkpoint_every, progress=progress, log=typer.echo,
-                             only=only or [])
+                             only=only or [], realisations=runs)
         except KeyboardInterrupt:
             raise typer.Exit(130) from None
         failed = [r for r in rows if r["status"] == "failed"]

@@ -10,7 +10,9 @@ difference of two means has the standard error sqrt(s_a^2 / n_a + s_b^2 / n_b).
 ``merge`` turns a study's table rows (``study.row``, one per run) into one row per case: the mean of
 the finished realisations in every result column of ``MEAN_KEYS``, with ``realisations`` (how many
 finished), ``realisations_planned``, ``realisations_failed``, ``R_over_D_sd`` and ``R_over_D_values``;
-the breaking regime is the one most of them found (``breaking_votes`` has the count of each).
+the breaking regime is the one most of them found (a tie: realisation 0's; ``breaking_votes`` has the count of
+each).  The other columns (times of a case's one run, such as Fig. 5's snapshots) are realisation 0's, or of its
+first finished realisation.
 """
 
 from __future__ import annotations
@@ -62,7 +64,7 @@ def _merged(label: str, members: list[dict]) -> dict:
 
 def standard_error(r: dict) -> float | None:
     """Standard error of a merged row's mean R/D, or None with fewer than two realisations."""
-    sd, n = r.get("R_over_D_sd"), r.get("realisations") or 0
+    sd, n = r.get("R_over_D_sd"), len(r.get("R_over_D_values") or [])
     return sd / math.sqrt(n) if sd is not None and n > 1 else None
 
 

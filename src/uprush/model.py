@@ -276,7 +276,8 @@ class Model:
         xp, up = self.paddle(t)
         self.walls[2, wall_reflection.C] = xp - self.tank.wall_offset
         self.walls[2, wall_reflection.UN] = up
-        n, i, speed = wall_reflection.reflect(self.pos, self.vel, self.walls, self.tank.height)
+        n, i, speed = wall_reflection.reflect(self.pos, self.vel, self.walls, self.tank.height,
+                                              self.tank.x_end + self.tank.wall_offset)
         if n:
             if not self.reflections:
                 self.first_reflection_t = t

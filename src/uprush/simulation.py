@@ -246,7 +246,7 @@ class Simulation:
             "R": self.runup.R, "t_R": self.runup.t_R, "x_R": self.runup.x_R, "last": list(self.runup.last),
             "body": [self.runup_body.R, self.runup_body.t_R, self.runup_body.x_R, *self.runup_body.last],
             "dt0": self.dt0, "dt": self.dt,
-            "ep0": self._ep0, "t_break": self.breaking.t_break, "where": self.breaking.where, "u_since": self._u_since,
+            "ep0": self._ep0, "reflections_checked": self._reflections_checked, "t_break": self.breaking.t_break, "where": self.breaking.where, "u_since": self._u_since,
             "next_sample": self.next_sample, "next_snap": self.next_snap, "wall_s": self.wall_s, "threads": self.threads,
             "snapshots": self.snapshots.entries if self.snapshots else [],
             "rows": np.array(self.rows, dtype=np.float64).reshape(len(self.rows), len(self.header)),
@@ -261,6 +261,7 @@ class Simulation:
         b.R, b.t_R, b.x_R, *last = (float(v) for v in d["body"])
         b.last = tuple(last)
         self.dt0, self.dt, self._ep0 = d["dt0"], d["dt"], d["ep0"]
+        self._reflections_checked = d.get("reflections_checked", self.model.reflections)  # none before 0.5.15
         self.breaking.t_break = d["t_break"]
         self.breaking.where = tuple(d["where"]) if d["where"] is not None else None
         self._u_since = d.get("u_since", 0.0)  # checkpoints before 0.5.6: the sampled u_max alone

@@ -163,21 +163,22 @@ def with_settings(spec: StudySpec, settings: list[str]) -> StudySpec:
                                    "dim3": {**spec.dim3, **extra}, "case": cases})
 
 
-def with_realisations(spec: StudySpec, n: int | None, out: Path, dim: int) -> StudySpec:
-    """The study with ``n`` realisations of every case; without ``n``, as many as the store at ``out`` last ran
-    (its study file), else the study's own number."""
-    if n is None:
-        stored = Path(out) / STUDY_FILE
-        if not stored.exists():
-            return spec
+def with_realisations(spec: StudySpec, n: int | None, out: Path, dim: int) -> tuple[StudySpec, int]:
+    """(the study with as many realisations as it, ``n`` or the store at ``out`` has asked for, the number to run).
+
+    The plan (the table, the report) holds every realisation the store was ever asked for, so that a later run
+    without ``--realisations`` keeps them in its table; it runs ``n`` of each case (default: the study's own).
+    """
+    run = n or spec.realisations
+    stored = 1
+    if (Path(out) / STUDY_FILE).exists():
         try:
             old, old_dim = read_study_file(out)
+            if old.name == spec.name and old_dim == dim:
+                stored = old.realisations
         except (ValueError, KeyError, OSError):
-            return spec  # not a study of this uprush: ``check_store`` says so
-        if old.name != spec.name or old_dim != dim:
-            return spec
-        n = old.realisations
-    return spec.model_copy(update={"realisations": n})
+            pass  # not a study of this uprush: ``check_store`` says so
+    return spec.model_copy(update={"realisations": max(run, stored)}), run
 
 
 def _label(settings: dict) -> str:
@@ -266,10 +267,12 @@ def _override(base: case_mod.Case, settings: dict, name: str) -> case_mod.Case:
 
 # -- the results store ---------------------------------------------------------
 
-def select(plan_: Plan, patterns: list[str]) -> list[PlannedCase]:
+def select(plan_: Plan, patterns: list[str], realisations: int | None = None) -> list[PlannedCase]:
     """The planned cases whose label, or the label of the case they are a realisation of, matches any of the
-    shell patterns (all cases without patterns); a pattern that matches no case raises ``StudyError`` listing
-    the labels."""
+    shell patterns (all cases without patterns), and (given ``realisations``) whose realisation is below it; a
+    pattern that matches no case raises ``StudyError`` listing the labels."""
+    if realisations is not None:
+        return [p for p in select(plan_, patterns) if p.realisation < realisations]
     if not patterns:
         return list(plan_.cases)
     labels = [p.label for p in plan_.cases]

@@ -142,7 +142,7 @@ def client_for(opts: ClusterOptions):
 
 
 def run(out: Path, plan: study_mod.Plan, opts: ClusterOptions, checkpoint_every: str = "2min", progress=True,
-        log=print, only: list[str] = ()):
+        log=print, only: list[str] = (), realisations: int | None = None):
     """Run every unfinished case of ``plan`` (or of those whose label matches a pattern of ``only``)
     into the store at ``out``; return the table rows of the whole plan."""
     from dask.distributed import as_completed
@@ -151,9 +151,11 @@ def run(out: Path, plan: study_mod.Plan, opts: ClusterOptions, checkpoint_every:
     planned = plan.cases
     for label, why in plan.skipped:
         log(f"  skipped {label}: {why}")
-    chosen = study_mod.select(plan, list(only))
+    chosen = study_mod.select(plan, list(only), realisations)
     todo = study_mod.longest_first([p for p in chosen if study_mod.case_status(study_mod.case_dir(out, p)) != "done"])
     picked = f", {len(chosen)} chosen by --only" if only else ""
+    if len(chosen) < len(study_mod.select(plan, list(only))):
+        picked += f" (realisations 0 .. {realisations - 1} of each; the store holds more, which its table lists)"
     log(f"study: {len(planned)} case(s){picked}, {len(chosen) - len(todo)} done already, {len(todo)} to run")
     if todo:
         client, what = client_for(opts)

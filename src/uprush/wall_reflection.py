@@ -20,8 +20,8 @@ particles get through that the wall no longer holds the water.
 
 The walls reflected: the floor z = -o, the beach cos(beta) z - sin(beta) x = -x_toe sin(beta) - o
 (together the ``tank.bed_line``), the piston x = x_p(t) - o and, in 3-D, the side walls y = -o
-and y = W + o, each up to the top of the tank (a particle over it has overtopped the beach,
-which ``Simulation`` diagnoses).
+and y = W + o, each up to the top of the tank and the end of the beach there (a particle above the
+top or past the end has overtopped the beach, which ``Simulation`` diagnoses).
 """
 
 import numba as nb
@@ -46,8 +46,9 @@ def planes(tank, dim: int, x_piston: float, u_piston: float) -> np.ndarray:
 
 
 @nb.njit(cache=True)
-def reflect(pos, vel, walls, z_top):
-    """Reflect every particle below ``z_top`` that lies behind a wall plane (see the module docstring), in place.
+def reflect(pos, vel, walls, z_top, x_end):
+    """Reflect every particle below ``z_top`` and before ``x_end`` that lies behind a wall plane (see the module
+    docstring), in place.
 
     Returns (how many reflections, the index of the particle that hit a wall fastest, its speed into the wall).
     """
@@ -55,7 +56,7 @@ def reflect(pos, vel, walls, z_top):
     worst = -1
     fastest = 0.0
     for i in range(pos.shape[0]):
-        if pos[i, 2] >= z_top:
+        if pos[i, 2] >= z_top or pos[i, 0] > x_end:
             continue
         for k in range(walls.shape[0]):
             nx, ny, nz = walls[k, 0], walls[k, 1], walls[k, 2]

@@ -11,8 +11,8 @@ difference of two means has the standard error sqrt(s_a^2 / n_a + s_b^2 / n_b).
 the finished realisations in every result column of ``MEAN_KEYS``, with ``realisations`` (how many
 finished), ``realisations_planned``, ``realisations_failed``, ``R_over_D_sd`` and ``R_over_D_values``;
 the breaking regime is the one most of them found (a tie: realisation 0's; ``breaking_votes`` has the count of
-each).  The other columns (times of a case's one run, such as Fig. 5's snapshots) are realisation 0's, or of its
-first finished realisation.
+each).  The other columns (``key``: the run whose files Fig. 5 and the profiles show) are realisation 0's, or its
+first finished realisation's.
 """
 
 from __future__ import annotations

@@ -528,11 +528,13 @@ def _fig5(s, out) -> str | None:
     fig.savefig(buf, format="png", dpi=DPI)
     plt.close(fig)
     output.atomic_write_bytes(out / name, buf.getvalue())
-    regime = ("does not break" if r["breaking"] == "none" else
-              f"breaks {'in the washback' if r['breaking'] == 'washback' else 'during run-up'} "
-              f"(t = {r['t_break_s']:.2f} s)")
-    return (f"Fig. 5 from case `{r['label']}`, which in the model {regime}, maximum run-up at "
-            f"t* = {t_star(r['t_runup_s']):.1f}; the paper's wave breaks during run-up. The paper does not give its "
+    one = summ if r.get("realisations", 1) > 1 else r  # the snapshots' run, not the mean of the case's runs
+    of_run = f" (realisation {r.get('realisation') or 0}, one of {r['realisations']} runs)" if one is summ else ""
+    regime = ("does not break" if one["breaking"] == "none" else
+              f"breaks {'in the washback' if one['breaking'] == 'washback' else 'during run-up'} "
+              f"(t = {one['t_break_s']:.2f} s)")
+    return (f"Fig. 5 from case `{r['label']}`{of_run}, which in the model {regime}, maximum run-up at "
+            f"t* = {t_star(one['t_runup_s']):.1f}; the paper's wave breaks during run-up. The paper does not give its "
             f"tank's length, so t* = t √(g/H) is counted from the crest's arrival at the beach toe, placed at the "
             f"paper's first frame ({FIG5_T_STAR[0]}, 'as the wave is reaching the inclined beach'). Snapshots every "
             f"{s.case_of(r).case.output.snapshot_interval:g} s, the nearest to each of the paper's t*:\n\n"

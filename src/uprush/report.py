@@ -78,6 +78,18 @@ def _md_table(header, rows) -> str:
     return "\n".join(lines)
 
 
+def _spread_columns(header, table, rows, at, columns):
+    """Where a case has several realisations, insert ``columns`` ((name, value of a table row and its merged row
+    (``ensemble``)), evaluated before the insert) at index ``at`` of ``header`` and of each row of ``table``; return
+    whether it did."""
+    if not any(r["realisations_planned"] > 1 for r in rows):
+        return False
+    header[at:at] = [name for name, _ in columns]
+    for row_, r in zip(table, rows):
+        row_[at:at] = [value(row_, r) for _, value in columns]
+    return True
+
+
 def _rel(a, b):
     """100 (a - b) / b, or None."""
     if a is None or b is None or not b:
@@ -215,11 +227,9 @@ def convergence(s: _Study, out: Path, vfolder) -> str:
               r.get("paper_R_over_D"), e[0], pe[0], e[1], pe[1]] for r, e, pe in zip(rows, ours, papers)]
     header = ["Δ (m)", "particles", "paper", "wall s / sim s", "paper (GPU)", "R/D", "R/D from rest",
               "R/D body", "paper R/D", "error vs finest %", "paper", "error vs next finer %", "paper"]
-    ensembles = any(r["realisations_planned"] > 1 for r in rows)
-    if ensembles:  # the spread of the realisations beside their mean
-        header[6:6] = ["runs", "R/D sd", "R/D of each run"]
-        for row_, r in zip(table, rows):
-            row_[6:6] = [r["realisations"], r["R_over_D_sd"], ", ".join(f"{v:.4f}" for v in r["R_over_D_values"])]
+    ensembles = _spread_columns(header, table, rows, 6, [
+        ("runs", lambda _, r: r["realisations"]), ("R/D sd", lambda _, r: r["R_over_D_sd"]),
+        ("R/D of each run", lambda _, r: ", ".join(f"{v:.4f}" for v in r["R_over_D_values"]))])
     md.append(_md_table(header, table))
     if len(rows) >= 2:
         a, b = rows[-2], rows[-1]
@@ -278,10 +288,8 @@ def parameter(s: _Study, out: Path, vfolder) -> str:
                       r["breaking"], r["status"]])
     header = ["H/D", "β (°)", "D (m)", "Δ (m)", "H/Δ", "R/D", "R/D from rest", "paper R/D", "diff %", "law (Eq. 18)",
               "breaking", "status"]
-    if any(r["realisations_planned"] > 1 for r in t2):  # the spread of the realisations beside their mean
-        header[6:6] = ["runs", "R/D sd"]
-        for row_, r in zip(table, t2):
-            row_[6:6] = [r["realisations"], r.get("R_over_D_sd")]
+    _spread_columns(header, table, t2, 6, [("runs", lambda _, r: r["realisations"]),
+                                           ("R/D sd", lambda _, r: r.get("R_over_D_sd"))])
     md.append(_md_table(header, table))
     md += ["", REST_NOTE]
     if diffs:
@@ -580,13 +588,13 @@ def bp4(s: _Study, out: Path, vfolder) -> str:
                       _rel(r["R_over_D_body"], near), r["breaking"]])
     header = ["H/d", "H/Δ", "R/d", "R/d from rest", "R/d body", "lab (±0.01)", "lab (interpolated)", "diff %",
               "diff % from rest", "diff % body", "breaking"]
-    done = sorted(s.done, key=lambda r: r["H_over_D"])
-    if any(r["realisations_planned"] > 1 for r in done):  # the spread of the realisations beside their mean
-        header[3:3] = ["runs", "R/d sd", "diff % standard error"]
-        for row_, r in zip(table, done):
-            se = ensemble.standard_error(r)
-            lab_r = row_[5] or row_[6]  # the lab's R/d (within 0.01 of H/d, else interpolated), before the insert
-            row_[3:3] = [r["realisations"], r["R_over_D_sd"], None if se is None else 100 * se / lab_r]
+    def se_percent(row_, r):  # of the lab's R/d (within 0.01 of H/d, else interpolated)
+        se = ensemble.standard_error(r)
+        return None if se is None else 100 * se / (row_[5] or row_[6])
+
+    _spread_columns(header, table, sorted(s.done, key=lambda r: r["H_over_D"]), 3, [
+        ("runs", lambda _, r: r["realisations"]), ("R/d sd", lambda _, r: r["R_over_D_sd"]),
+        ("diff % standard error", se_percent)])
     md.append(_md_table(header, table))
     md += ["", REST_NOTE, "", BODY_NOTE]
     fig, ax = plt.subplots(figsize=(6, 4))

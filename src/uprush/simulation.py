@@ -169,7 +169,7 @@ class Simulation:
             out |= (y < -o) | (y > t.width + o)
         bad = np.flatnonzero(out)
         if bad.size:
-            hint = "lower time.cfl or raise physics.c0" if m.adami else "raise physics.wall_k_factor or lower time.cfl"
+            hint = self._wall_remedy()
             i = bad[np.argmax(np.linalg.norm(m.vel[bad], axis=1))]
             if x[i] > t.x_end + o or z[i] > t.height - 2.0 * t.dx:  # over the top of the beach, not through it
                 hint = f"the run-up reached the top of the beach: raise tank.height (now {t.height:.4g} m)"
@@ -186,10 +186,13 @@ class Simulation:
         if new > max(REFLECTIONS_MIN, REFLECTION_FRACTION * m.n_fluid):
             t, i, pos, speed = m.last_reflection
             since = self._good[0] if self._good else 0.0
-            hint = "lower time.cfl or raise physics.c0" if m.adami else "raise physics.wall_k_factor or lower time.cfl"
             self._fail("wall crossing", f"{new} fluid particle reflections at the walls since t = {since:.4g} s (more than "
                        f"{REFLECTION_FRACTION:g} of the {m.n_fluid} fluid particles): the wall force does not hold the "
-                       f"water; the last, at t = {t:.4g} s, id {i} at {pos}, hit the wall at {speed:.3g} m/s; {hint}")
+                       f"water; the last, at t = {t:.4g} s, id {i} at {pos}, hit the wall at {speed:.3g} m/s; {self._wall_remedy()}")
+
+    def _wall_remedy(self) -> str:
+        """What holds particles off a wall that let them through (the wall-crossing diagnoses and caveat)."""
+        return "lower time.cfl or raise physics.c0" if self.model.adami else "raise physics.wall_k_factor or lower time.cfl"
 
     def _fail(self, quantity, detail):
         m = self.model
@@ -315,11 +318,10 @@ class Simulation:
         if m.last_reflection:  # not kept in a checkpoint: a resumed run knows it from its own reflections only
             t, i, pos, speed = m.last_reflection
             last = f"; the last at t = {t:.4g} s, id {i} at {pos}, {speed:.3g} m/s into the wall"
-        fix = "lower time.cfl or raise physics.c0" if m.adami else "raise physics.wall_k_factor"
         return (f"{m.reflections} time(s) a fluid particle got through the wall force and was reflected at the wall "
                 f"plane (the first at t = {m.first_reflection_t:.4g} s{last}): the run is complete, but there the wall "
                 "held the water kinematically, "
-                f"not by its force; {fix} for a run without")
+                f"not by its force; {self._wall_remedy()} for a run without")
 
     def write_checkpoint(self):
         checkpoint.save(self.out_dir / checkpoint.FILENAME, self.model, self.state(), self.case.to_toml())

@@ -5,19 +5,6 @@ import copy
 import numpy as np
 import pytest
 
-from uprush.kernels import wendland_alpha, wendland_f
-
-
-def lattice_gradient(dim: int, h_factor: float) -> float:
-    """f = sum_j dx^d (x_j - x_i) dW_ij/dx_i over a square lattice: the SPH derivative of f = x, 1 in the continuum
-    (dimensionless: the same for any dx)."""
-    h = h_factor
-    k = np.arange(-6, 7)  # spacing 1, beyond the support 2h for h <= 3
-    grids = [g.ravel() for g in np.meshgrid(*([k] * dim), indexing="ij")]
-    r = np.sqrt(sum(g**2 for g in grids))
-    F = np.array([wendland_f(ri, h, wendland_alpha(dim, h)) if ri > 0 else 0.0 for ri in r])
-    x = grids[0]
-    return float(np.sum(x * F * (-x)))  # grad_i W_ij = F (r_i - r_j), r_i = 0
 
 
 def solitary_wave_energy(rho0: float, g: float, H: float, D: float) -> float:

@@ -21,12 +21,10 @@ def demo(tmp_path_factory):
 
 
 @pytest.mark.xfail(strict=False, reason=(
-    "known defect: the demo sits at the 15 % edge. Six realisations (paddle start 2.9/3.0/3.1 s, settling tau, "
-    "the 0.5.1/0.5.2 SPS stepping, numba's cached velocity gradient) gave 0.2694, 0.2694, 0.2776, 0.2801, 0.2765, "
-    "0.2788: mean 0.2753 (-14.5 %), two outside; 0.5.9's run was 0.2694 (-16.4 %) on the machine of 0.5.6 "
-    "and 0.2767 (-14.1 %) on the AMD EPYC of 0.5.7, the same physics; 0.5.10's symmetric rate loop (pair_sums), which "
-    "adds the same terms in another order, gives 0.2779 (-13.7 %) there, and 0.2700 (-16.2 %) with its chunks cut "
-    "contiguously; the same code on 2026-12-17's AVX-512 machine: 0.2694 (-16.4 %) with 2 threads, 0.2749 (-14.7 %) with 1"))
+    "known defect: the demo sits at the 15 % edge. Five realisations (particles.realisation 0-4, 2 threads) with "
+    "0.5.16's lattice-normalised gradient gave 0.2767, 0.2824, 0.2652, 0.2673, 0.2792: mean 0.2742 (-14.9 %), two "
+    "outside; 0.5.15's code, without the normalisation: 0.2694, 0.2826, 0.2745, 0.2648, 0.2651, mean 0.2713 (-15.8 %). "
+    "The run-up law gives 0.2639, the model converges to 0.29 (Table 1)"))
 def test_runup_matches_paper(demo):
     """R/D within 15 % of the paper's (3-D) 0.3221, the issue's tolerance.  Counted from the shoreline's own
     height when the paddle starts (1.4 cm up the beach, the MK bed-row creep: boundary) it is 0.24

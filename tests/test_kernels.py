@@ -6,8 +6,7 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from conftest import lattice_gradient
-from uprush.kernels import boundary_kernel, wendland_alpha, wendland_f, wendland_w
+from uprush.kernels import boundary_kernel, lattice_gradient, wendland_alpha, wendland_f, wendland_w
 
 
 @pytest.mark.parametrize("dim", [2, 3])

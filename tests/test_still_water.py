@@ -3,14 +3,15 @@
 import numpy as np
 import pytest
 
-from conftest import lattice_gradient
 from uprush import case
+from uprush.kernels import lattice_gradient
 from uprush.model import Model
 from uprush.simulation import Simulation
 
 
 CONFIGS = {
     "monaghan-kajtar": [],
+    "monaghan-kajtar-unnormalised": ["physics.gradient_normalisation=none"],
     "adami": ["physics.walls=adami"],
     "adami-fitted-h1.5": ["physics.walls=adami", "tank.beach_layer=fitted", "particles.h_factor=1.5"],
 }
@@ -18,9 +19,9 @@ CONFIGS = {
 
 @pytest.fixture(scope="module", params=list(CONFIGS))
 def settled(request):
-    """The built-in case (MK walls, Fourtakas diffusion); on Adami walls; and on Adami walls with the water's
-    full volume over the beach (``tank.beach_layer``) and h = 1.5 dx, where the lattice SPH gradient is
-    within 0.3 % (test_kernels)."""
+    """The built-in case (MK walls, Fourtakas diffusion, the lattice-normalised kernel gradient); the same without
+    the normalisation; on Adami walls; and on Adami walls with the water's full volume over the beach
+    (``tank.beach_layer``) and h = 1.5 dx, where the lattice SPH gradient is within 0.3 % (test_kernels)."""
     c = case.apply_overrides(case.load("still-water"), ["time.end_time=1.5"] + CONFIGS[request.param])
     model = Model(c)
     mass0 = model.mass * model.n_fluid
@@ -30,11 +31,14 @@ def settled(request):
 
 
 KNOWN_HYDROSTATIC = {
-    "monaghan-kajtar": "MK walls: the bottom layer 4 % (worst 8 %) over hydrostatic; 5.7 % (worst 9 %) with the "
-                       "fitted beach layer, which fills the water's volume",
-    "adami": "h = 1.3 dx: the lattice SPH gradient is 2.6 % short (bottom layer +1.3 %), and the lattice cut dx/2 "
-             "from the beach lacks 1.85 % of the water: the surface sinks and the layers 2-4 dx under it read "
-             "4 % low (worst 7.7 %); worst 3.3 % with tank.beach_layer = fitted",
+    "monaghan-kajtar": "MK walls (0.5.16, measured): the interior gradient is rho0 g within 1.1 % and the bottom layer "
+                       "+1.4 %, but 1 % of the water leaves the middle of the tank for the piston corner, so the "
+                       "surface there sits 0.3 dx low and the layers 2.5-4 dx under it read 4-8 % low (worst 10.6 %)",
+    "monaghan-kajtar-unnormalised": "MK walls without the normalisation: the bottom layer +3.6 % (worst 8 %), the "
+                                    "lattice gradient's 1/f = 1.027 on top of the surface sitting 0.3 dx low",
+    "adami": "the lattice cut dx/2 from the beach lacks 1.85 % of the water: the surface sinks 0.23 dx and the "
+             "layers 2.5-4 dx under it read 5-9 % low (worst 11 %); the interior gradient is rho0 g within 0.3 %, the "
+             "bottom layer -1.4 %; tank.beach_layer = fitted: worst 4.5 %",
 }
 
 
@@ -55,12 +59,14 @@ def test_hydrostatic_pressure(settled, request):
 
 
 def test_hydrostatic_gradient_is_the_discrete_one(settled):
-    """Where the SPH gradient of a linear field is f (not 1: the lattice sum at h = 1.3 dx, ``conftest.lattice_gradient``),
-    the settled water must carry a pressure gradient rho0 g / f to hold its weight: -dp/dz of the interior (a line
-    fitted over the particles 1.5 dx above the floor to 2.5 dx below the surface, constant-depth section) is
-    rho0 g / f within 1.3 %, half the 2.7 % by which 1/f and 1 differ at h = 1.3 dx, so that the test tells the
-    two apart (measured: MK +0.8 %, Adami -0.4 %, Adami h = 1.5 dx +0.5 %).  The xfails of
-    ``test_hydrostatic_pressure`` are this, plus the surface settling below D and the bed rows on MK walls."""
+    """The settled water carries the pressure gradient its discrete SPH gradient needs to hold its weight:
+    rho0 g x n / f, with f the lattice sum of the kernel gradient (``kernels.lattice_gradient``, 0.9739 at
+    h = 1.3 dx) and n the normalisation that divides it (``physics.gradient_normalisation``: n = f by default,
+    so the interior carries rho0 g; n = 1 without it, rho0 g / f).  -dp/dz of the interior (a line fitted over the
+    particles 1.5 dx above the floor to 2.5 dx below the surface, constant-depth section) must be that within
+    1.3 %, half the 2.7 % by which 1/f and 1 differ at h = 1.3 dx, so that the test tells the two apart
+    (measured: MK 1.0106 rho0 g, without the normalisation 1.0348 = 1.0078 / f; Adami 0.9978, without it 0.9958 / f;
+    Adami, h = 1.5 dx, fitted beach layer 1.0047)."""
     model, _ = settled
     c = model.case
     D, dx = c.tank.depth, c.particles.spacing
@@ -68,7 +74,8 @@ def test_hydrostatic_gradient_is_the_discrete_one(settled):
     z = model.pos[:, 2]
     sel &= (z > 1.5 * dx) & (z < D - 2.5 * dx)
     slope = -np.polyfit(z[sel], model.pressure()[sel], 1)[0] / (c.physics.rho0 * c.physics.g)
-    assert slope * lattice_gradient(2, c.particles.h_factor) == pytest.approx(1.0, abs=0.013)
+    discrete = lattice_gradient(2, c.particles.h_factor) / model.gradient_norm
+    assert slope * discrete == pytest.approx(1.0, abs=0.013)
 
 
 def test_water_at_rest(settled):

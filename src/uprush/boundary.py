@@ -87,12 +87,15 @@ def no_continuity(F, vr, prm):
     return 0.0
 
 
-def hydrostatic_k(dim: int, dx: float, h: float, beta_w: float, depth: float, g: float, rho0: float, b: float) -> float:
+def hydrostatic_k(
+    dim: int, dx: float, h: float, beta_w: float, depth: float, g: float, rho0: float, b: float, gradient_norm: float = 1.0
+) -> float:
     """K that holds the bottom layer of a hydrostatic lattice in equilibrium at dx/2 above a flat wall.
 
     The bottom particle feels gravity and the pressure force of its (one-sided) lattice
-    neighbours, a_p = -sum_j m (p_i/rho_i^2 + p_j/rho_j^2) grad_i W_ij with Tait
-    densities of the hydrostatic column; the wall must supply g - a_p,z.
+    neighbours, a_p = -sum_j m (p_i/rho_i^2 + p_j/rho_j^2) grad_i W_ij / f with Tait
+    densities of the hydrostatic column (f = ``gradient_norm``, the lattice normalisation of the
+    kernel gradient, 1 without it); the wall must supply g - a_p,z.
     """
     from . import eos
     from .kernels import wendland_alpha, wendland_f
@@ -117,7 +120,7 @@ def hydrostatic_k(dim: int, dx: float, h: float, beta_w: float, depth: float, g:
     Pj = pj / rhoj**2
     Pi = Pj[np.argmin(rj)]
     F = np.array([wendland_f(r, h, alpha) for r in rj])
-    a_pz = -(m * (Pi + Pj) * F * (-rel[-1])).sum()  # r_i - r_j has z component -(z_j - z0)
+    a_pz = -(m * (Pi + Pj) * F * (-rel[-1])).sum() / gradient_norm  # r_i - r_j has z component -(z_j - z0)
     return (g - a_pz) / wall_support(z0, dim, dx, h, beta_w)
 
 

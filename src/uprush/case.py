@@ -22,6 +22,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_valida
 
 from . import profiles
 from .boundary import equilibrium_gap, hydrostatic_k
+from .kernels import lattice_gradient
 from .eos import tait_b
 from .tank import auto_height, auto_l1, expected_runup, piston_x, runup_law, smallest_runup, whole_spacings
 from .wavemaker import Goring
@@ -102,6 +103,10 @@ class PhysicsSpec(_Section):
     walls: Literal["monaghan-kajtar", "adami"] = Field(
         "monaghan-kajtar", description="wall model: the paper's Monaghan-Kajtar repulsive sheet, or Adami et al. "
         "(2012) ghost layers whose pressure continues the fluid's (wall_pressure); the wall_* settings below are MK only",
+    )
+    gradient_normalisation: Literal["none", "lattice"] = Field(
+        "lattice", description="divide the fluid-fluid kernel gradient by its lattice sum f (kernels.lattice_gradient, "
+        "0.9739 in 2-D at h = 1.3 dx), so that the SPH gradient of a linear field on the particle lattice is exact",
     )
     wall_spacing_ratio: float = Field(2.0, ge=1.0, le=4.0, description="dx / wall-particle spacing")
     wall_friction: float = Field(
@@ -260,6 +265,7 @@ def load(name_or_path: str | Path) -> Case:
 # later change of a default cannot make an old result pass for the new physics.
 ADDED_SINCE_0_4 = {
     ("wave", "settle_damping_time"): None, ("tank", "beach_layer"): "lattice", ("physics", "wall_friction"): 0.0,
+    ("physics", "gradient_normalisation"): "none",
 }
 
 
@@ -436,6 +442,14 @@ def climb_time(height_ratio: float, D: float, beta_deg: float, g: float) -> floa
     return math.sqrt(2.0 * R / g) / math.sin(math.radians(beta_deg))
 
 
+def gradient_norm(case: Case) -> float:
+    """f by which the kernel gradient is divided: the lattice sum (``kernels.lattice_gradient``) if
+    ``physics.gradient_normalisation = "lattice"``, else 1."""
+    if case.physics.gradient_normalisation == "lattice":
+        return lattice_gradient(case.dim, case.particles.h_factor)
+    return 1.0
+
+
 def wall_k_factor(case: Case) -> float:
     """K / hydrostatic K: the case's value, else 2 in 2-D and 3 in 3-D (see ``boundary``)."""
     return case.physics.wall_k_factor or (2.0 if case.dim == 2 else 3.0)
@@ -450,7 +464,9 @@ def wall_k(case: Case, u_ref: float, c0: float) -> tuple[float, float]:
         return 0.0, 0.5 * dx
     h, D = case.particles.h_factor * dx, case.tank.depth
     factor = max(wall_k_factor(case), 1.0 + u_ref**2 / (2.0 * ph.g * D) if ph.wall_k_dynamic else 0.0)
-    k = hydrostatic_k(case.dim, dx, h, ph.wall_spacing_ratio, D, ph.g, ph.rho0, tait_b(ph.rho0, c0)) * factor
+    k = hydrostatic_k(
+        case.dim, dx, h, ph.wall_spacing_ratio, D, ph.g, ph.rho0, tait_b(ph.rho0, c0), gradient_norm(case)
+    ) * factor
     offset = equilibrium_gap(case.dim, dx, h, ph.wall_spacing_ratio, factor) - 0.5 * dx if ph.wall_offset else 0.0
     return k, offset
 

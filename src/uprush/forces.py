@@ -7,6 +7,11 @@ carrying the minus sign of -grad(p)/rho, which the paper drops):
     d v_i / dt   = -sum_j m_j (p_i/rho_i^2 + p_j/rho_j^2) grad_i W_ij
                    + viscous terms + wall forces + g.
 
+Every kernel gradient here is divided by the lattice sum f of ``kernels.lattice_gradient`` when
+``physics.gradient_normalisation = "lattice"`` (the slot ``GRAD_ALPHA`` carries alpha / f): the
+constant form of the normalised gradient of Randles & Libersky (1996) and Bonet & Lok (1999), which
+makes the SPH gradient of a linear field on the particle lattice exact.
+
 ``build_rates`` is a factory: it compiles one loop per (viscosity, diffusion)
 choice, so the inner loop calls the chosen physics directly with no model
 branches (the GPUSPH approach of compile-time model selection).  The per-pair
@@ -69,7 +74,7 @@ def build_rates(model: str, diffusion: str | None, walls: str = "monaghan-kajtar
     @nb.njit(parallel=True, fastmath=True)
     def rates(pos, vel, rho, pr, tau, nhalf, nend, nidx, wpos, wvel, wpr, wrho, wfirst, wend, widx, prm, buf, drho, acc, nnb):
         h = prm[P.H]
-        alpha = prm[P.ALPHA]
+        grad_alpha = prm[P.GRAD_ALPHA]  # alpha / f: the lattice-normalised kernel gradient (kernels.lattice_gradient)
         m = prm[P.MASS]
         mw = prm[P.WALL_MASS]
         r2max = 4.0 * h * h
@@ -99,7 +104,7 @@ def build_rates(model: str, diffusion: str | None, walls: str = "monaghan-kajtar
                         if r2 >= r2max:
                             continue
                         r = r2**0.5
-                        F = wendland_f(r, h, alpha)
+                        F = wendland_f(r, h, grad_alpha)
                         dvx, dvy, dvz, _ = offset(vxi, vyi, vzi, vel, j)
                         rhoj = rho[j]
                         vr = dvx * dx + dvy * dy + dvz * dz
@@ -122,7 +127,7 @@ def build_rates(model: str, diffusion: str | None, walls: str = "monaghan-kajtar
                         if r2 >= r2max:
                             continue
                         r = r2**0.5
-                        F = wendland_f(r, h, alpha)
+                        F = wendland_f(r, h, grad_alpha)
                         dvx, dvy, dvz, _ = offset(vxi, vyi, vzi, wvel, k)
                         dr += wall_continuity(F, dvx * dx + dvy * dy + dvz * dz, prm)
                         dr += wall_diff(r2, dz, F, rhoi, wrho[k], mw, prm)

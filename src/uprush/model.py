@@ -31,7 +31,7 @@ import numpy as np
 
 from . import eos, pair_sums, wall_pressure, wall_reflection
 from . import params as P
-from .case import Case, resolve
+from .case import Case, gradient_norm, resolve
 from .density_filter import shepard_density
 from .forces import build_rates
 from .kernels import wendland_alpha
@@ -72,11 +72,13 @@ class Model:
         self.mass = self.tank.mass
         beta_w = self.wall_ratio
         self.b = eos.tait_b(ph.rho0, r.c0)
+        self.gradient_norm = gradient_norm(case)  # divides every kernel gradient (physics.gradient_normalisation)
         self.prm = P.pack(
             h=r.h, alpha=wendland_alpha(self.dim, r.h), mass=self.mass,
             wall_mass=self.mass / beta_w ** (self.dim - 1), c0=r.c0, rho0=ph.rho0,
             nu=ph.nu, alpha_av=ph.alpha, delta=ph.delta, mk_k=r.mk_k / beta_w ** (self.dim - 1),
             gz=-ph.g, cs_dx2=(ph.smagorinsky * dx) ** 2, ci_dx2=ph.blin * dx * dx, tait_b=self.b, alpha_wall=ph.wall_friction,
+            grad_alpha=wendland_alpha(self.dim, r.h) / self.gradient_norm,
         )
         self._rates = build_rates(
             ph.viscosity, ph.diffusion_form if ph.density_diffusion else None, ph.walls, ph.wall_friction > 0

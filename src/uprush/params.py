@@ -6,12 +6,14 @@ model; the names below are the only place the slots are defined.
 
 import numpy as np
 
-H, ALPHA, MASS, WALL_MASS, C0, RHO0, NU, ALPHA_AV, DELTA, MK_K, GZ, CS_DX2, CI_DX2, TAIT_B, ALPHA_WALL = range(15)
-SIZE = 15
+H, ALPHA, MASS, WALL_MASS, C0, RHO0, NU, ALPHA_AV, DELTA, MK_K, GZ, CS_DX2, CI_DX2, TAIT_B, ALPHA_WALL, GRAD_ALPHA = range(16)
+SIZE = 16
 
 
 def pack(**values) -> np.ndarray:
-    """Build the parameter vector from keyword values named as the slots (lower case)."""
+    """Build the parameter vector from keyword values named as the slots (lower case); ``grad_alpha``, the
+    constant of the kernel gradient, defaults to ``alpha`` (no gradient normalisation)."""
+    values.setdefault("grad_alpha", values.get("alpha", 0.0))
     prm = np.zeros(SIZE)
     for name, value in values.items():
         prm[globals()[name.upper()]] = value

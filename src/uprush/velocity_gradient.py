@@ -21,7 +21,7 @@ from .neighbours import offset
 def velocity_gradient(pos, vel, vol, first, end, idx, prm, grad):
     """Fill ``grad[i, a, b] = d u_a / d x_b`` for every fluid particle (volumes ``vol``) from its Verlet list."""
     h = prm[P.H]
-    alpha = prm[P.ALPHA]
+    alpha = prm[P.GRAD_ALPHA]
     r2max = 4.0 * h * h
     for i in nb.prange(pos.shape[0]):
         gxx = gxy = gxz = gyx = gyy = gyz = gzx = gzy = gzz = 0.0

@@ -79,6 +79,7 @@ def test_a_particle_shot_through_the_floor_stays_in_the_tank():
     assert summary["wall_reflections"] >= 1
     assert summary["t_first_reflection_s"] < 0.05
     assert any("reflected at the wall" in c for c in summary["caveats"])
+    assert summary["run_caveats"] == [c for c in summary["caveats"] if "reflected at the wall" in c]
     assert min(seen) >= 0.0
 
 

@@ -183,9 +183,8 @@ def _report(s: dict):
     )
     typer.echo(f"  {s['steps']} steps in {f('wall_s', '.1f')} s, "
                f"{f('particle_steps_per_s', '.4g')} particle-steps/s")
-    for caveat in s.get("caveats", []):
-        if "reflected at the wall" in caveat:
-            typer.echo(f"uprush: warning: {caveat}")
+    for caveat in s.get("run_caveats", []):
+        typer.echo(f"uprush: warning: {caveat}")
 
 
 @app.command()

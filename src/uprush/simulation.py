@@ -462,6 +462,8 @@ class Simulation:
         R = self.runup.R
         rows = np.array([r[:3] for r in self.rows], dtype=float).reshape(-1, 3)
         R_rest, t_rest, z_rest = rest_referenced(rows[:, 0], rows[:, 2], m.wave.t_start)
+        # what the run itself found (the case's own caveats are known, and printed, before it starts)
+        run_caveats = [c for c in (self.thread_caveat(), self.reflection_caveat()) if c]
         return {
             "status": status,
             "reason": reason,
@@ -497,7 +499,8 @@ class Simulation:
             "runup_law_R_over_D": m.resolved.runup_law_R_over_D,
             "numba_threads": self.threads,
             "caveats": (case_mod.caveats(self.case, m.resolved, end_time=m.t) if status == "completed" else [])
-            + [c for c in (self.thread_caveat(), self.reflection_caveat()) if c],
+            + run_caveats,
+            "run_caveats": run_caveats,
             "resolved": m.resolved.as_dict(),
             "tank": {"l1": m.tank.l1, "l2": m.tank.l2, "width": m.tank.width if m.dim == 3 else None,
                      "height": m.tank.height, "x_toe": m.tank.x_toe, "x_shore": m.tank.x_shore,

@@ -7,6 +7,20 @@ import pytest
 
 
 
+def sorted_pairs(pos, dim: int, h: float):
+    """The particles sorted by cell and the upper half of their Verlet list (radius 2.3 h), as the rate loop takes
+    them: (pos, (half, end, idx)) with ``idx[half[i]:end[i]]`` the neighbours j > i of particle i."""
+    from uprush.neighbours import CellGrid, bin_particles, half_start, neighbour_list
+
+    grid = CellGrid.covering(pos.min(axis=0), pos.max(axis=0), 1.15 * h, dim)
+    _, order, start = bin_particles(pos, grid)
+    pos = pos[order]
+    lst = neighbour_list(pos, pos, start, grid, 2.3 * h, True)
+    half = np.empty(len(pos), dtype=np.int64)
+    half_start(*lst.rows, half)
+    return pos, (half, lst.end, lst.idx)
+
+
 def solitary_wave_energy(rho0: float, g: float, H: float, D: float) -> float:
     """Energy per unit width of a solitary wave of height H in depth D, E = 8 / (3 sqrt 3) rho0 g H^(3/2) D^(3/2)
     (Munk 1949), half of it kinetic at KdV order."""

@@ -4,12 +4,13 @@ loop's pressure term gives -grad(p)/rho exactly for a linear pressure, where the
 import numpy as np
 import pytest
 
+from conftest import sorted_pairs
+
 from uprush import case
 from uprush import params as P
 from uprush.forces import build_rates
 from uprush.kernels import lattice_gradient, wendland_alpha
 from uprush.model import Model
-from uprush.neighbours import CellGrid, bin_particles, half_start, neighbour_list
 
 DX, RHO0, G = 0.02, 1000.0, 5.0e3  # G: dp/dz (Pa/m)
 
@@ -21,12 +22,7 @@ def _pressure_acceleration(dim: int, grad_alpha_over_alpha: float) -> float:
     n = 11
     axes = [np.arange(n) * DX, [0.0] if dim == 2 else np.arange(n) * DX, np.arange(n) * DX]
     pos = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
-    grid = CellGrid.covering(pos.min(axis=0), pos.max(axis=0), 1.15 * h, dim)
-    _, order, start = bin_particles(pos, grid)
-    pos = pos[order]
-    lst = neighbour_list(pos, pos, start, grid, 2.3 * h, True)
-    half = np.empty(len(pos), dtype=np.int64)
-    half_start(*lst.rows, half)
+    pos, upper = sorted_pairs(pos, dim, h)
     m = len(pos)
     alpha = wendland_alpha(dim, h)
     prm = P.pack(h=h, alpha=alpha, grad_alpha=alpha * grad_alpha_over_alpha, mass=RHO0 * DX**dim, rho0=RHO0)
@@ -34,7 +30,7 @@ def _pressure_acceleration(dim: int, grad_alpha_over_alpha: float) -> float:
     drho, acc, nnb = np.zeros(m), np.zeros((m, 3)), np.zeros(m, dtype=np.int64)
     no_walls = (np.zeros(m, dtype=np.int64), np.zeros(m, dtype=np.int64), np.zeros(1, dtype=np.int32))
     build_rates("laminar", None)(
-        pos, np.zeros((m, 3)), np.full(m, RHO0), pr, np.zeros((m, 6)), half, lst.end, lst.idx,
+        pos, np.zeros((m, 3)), np.full(m, RHO0), pr, np.zeros((m, 6)), *upper,
         np.zeros((1, 3)), np.zeros((1, 3)), np.zeros(1), np.zeros(1), *no_walls, prm, np.empty((1, m, 5)), drho, acc, nnb,
     )
     centre = np.argmin(((pos - pos.mean(axis=0)) ** 2).sum(axis=1))

@@ -4,12 +4,13 @@ evaluation over all pairs does, for any number of chunks (threads), to round-off
 import numpy as np
 import pytest
 
+from conftest import sorted_pairs
+
 from uprush import pair_sums
 from uprush import params as P
 from uprush.density_diffusion import tait_root_minus_one
 from uprush.forces import build_rates
 from uprush.kernels import wendland_alpha
-from uprush.neighbours import CellGrid, bin_particles, half_start, neighbour_list
 
 DX, H = 0.02, 0.026
 M, NU, GZ = 1000.0 * DX**3, 1e-3, -9.81
@@ -24,19 +25,14 @@ def _cloud(dim):
     axes = [np.arange(n) * DX, [0.0] if dim == 2 else np.arange(6) * DX, np.arange(n) * DX]
     pos = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
     pos += 0.2 * DX * rng.uniform(-1, 1, pos.shape) * ([1, 0, 1] if dim == 2 else 1)
-    grid = CellGrid.covering(pos.min(axis=0), pos.max(axis=0), 1.15 * H, dim)
-    _, order, start = bin_particles(pos, grid)
-    pos = pos[order]
-    lst = neighbour_list(pos, pos, start, grid, 2.3 * H, True)
-    half = np.empty(len(pos), dtype=np.int64)
-    half_start(*lst.rows, half)
+    pos, upper = sorted_pairs(pos, dim, H)
     vel = np.sin(7.0 * pos + 1.0) * [0.3, 0.2 if dim == 3 else 0.0, 0.1]
     rho = 1000.0 * (1.0 + 0.01 * rng.standard_normal(len(pos)))
     pr = 1e4 * rng.uniform(0.5, 1.5, len(pos)) / rho**2
     tau = 1e-6 * rng.standard_normal((len(pos), 6))
     prm = P.pack(h=H, alpha=wendland_alpha(dim, H), mass=M, wall_mass=M, nu=NU, gz=GZ, c0=C0, rho0=1000.0,
                  delta=DELTA, tait_b=B)
-    return pos, vel, rho, pr, tau, (half, lst.end, lst.idx), prm
+    return pos, vel, rho, pr, tau, upper, prm
 
 
 def _pairs(pos, prm):

@@ -339,6 +339,11 @@ def test_failing_case_is_recorded_and_does_not_stop_the_study(tmp_path):
     assert "1 done" in status.output and "1 failed" in status.output
     line = next(ln for ln in status.output.splitlines() if "blowup" in ln)
     assert "failed" in line and ("density" in line or "time step" in line)
+    # the report lists the failed run with its diagnosis
+    assert CliRunner().invoke(app, ["report", str(out)]).exit_code == 0
+    md = (out / "report" / "report.md").read_text()
+    listed = next(ln for ln in md.splitlines() if ln.startswith("* `blowup`"))
+    assert "density" in listed or "time step" in listed
 
 
 def test_smoke_study_report(on_cluster):

@@ -132,7 +132,22 @@ class _Study:
         n = {s: sum(r["status"] == s for r in self.rows) for s in ("done", "failed", "running", "pending")}
         return (f"{len(self.rows)} cases: {n['done']} done, {n['failed']} failed, {n['running']} unfinished, "
                 f"{n['pending']} not run; {len(self.plan.skipped)} skipped as unresolved. {self.physics()}"
-                + self.made_by() + self.reflected() + self.realisations())
+                + self.made_by() + self.reflected() + self.realisations() + self.failures())
+
+    def failures(self) -> str:
+        """Each failed run with its diagnosis, and the run-up it had reached when it stopped (not the case's: a
+        failed run counts in no table)."""
+        failed = [r for r in self.runs if r["status"] == "failed"]
+        if not failed:
+            return ""
+
+        def reached(r):
+            if not isinstance(r.get("R_over_D"), float) or not math.isfinite(r["R_over_D"]):
+                return ""
+            return (f" (stopped at t = {r['sim_time_s']:.2f} s; it had run up to R/D = {r['R_over_D']:.4f} at "
+                    f"{r['t_runup_s']:.2f} s, breaking: {r['breaking']})")
+
+        return "\n\nFailed:\n\n" + "\n".join(f"* `{r['label']}`: {r['error']}{reached(r)}" for r in failed)
 
     def realisations(self) -> str:
         """How many runs each case's numbers average (``ensemble``), where the study runs more than one."""

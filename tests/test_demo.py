@@ -22,7 +22,7 @@ def demo(tmp_path_factory):
 
 @pytest.mark.xfail(strict=False, reason=(
     "known defect: the demo sits at the 15 % edge. Five realisations (particles.realisation 0-4, 2 threads) with "
-    "0.5.16's lattice-normalised gradient gave 0.2767, 0.2824, 0.2652, 0.2673, 0.2792: mean 0.2742 (-14.9 %), two "
+    "0.5.16's lattice-normalised gradient gave 0.2797, 0.2824, 0.2652, 0.2673, 0.2792: mean 0.2748 (-14.7 %), two "
     "outside; 0.5.15's code, without the normalisation: 0.2694, 0.2826, 0.2745, 0.2648, 0.2651, mean 0.2713 (-15.8 %). "
     "The run-up law gives 0.2639, the model converges to 0.29 (Table 1)"))
 def test_runup_matches_paper(demo):

@@ -105,8 +105,9 @@ class PhysicsSpec(_Section):
         "(2012) ghost layers whose pressure continues the fluid's (wall_pressure); the wall_* settings below are MK only",
     )
     gradient_normalisation: Literal["none", "lattice"] = Field(
-        "lattice", description="divide the fluid-fluid kernel gradient by its lattice sum f (kernels.lattice_gradient, "
-        "0.9739 in 2-D at h = 1.3 dx), so that the SPH gradient of a linear field on the particle lattice is exact",
+        "lattice", description="divide every kernel gradient of the rate and velocity-gradient loops (fluid and wall "
+        "pairs) by its lattice sum f (kernels.lattice_gradient, 0.9739 in 2-D at h = 1.3 dx), so that the SPH gradient "
+        "of a linear field on the particle lattice is exact; none: the plain gradient (0.5.15 and before)",
     )
     wall_spacing_ratio: float = Field(2.0, ge=1.0, le=4.0, description="dx / wall-particle spacing")
     wall_friction: float = Field(

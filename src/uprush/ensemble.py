@@ -27,7 +27,8 @@ MEAN_KEYS = ("R_over_D", "t_runup_s", "R_over_D_rest", "R_over_D_body", "shoreli
              "wall_s_per_sim_s", "particle_steps_per_s")
 
 
-def _finite(v) -> bool:
+def finite(v) -> bool:
+    """A number that is neither a bool nor inf or nan (a result column's value, None where there is none)."""
     return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
 
 
@@ -50,9 +51,9 @@ def _merged(label: str, members: list[dict]) -> dict:
         r["status"] = next(s for s in ("running", "failed", "pending") if s in statuses)
         return r
     for k in MEAN_KEYS:
-        vals = [m[k] for m in done if _finite(m.get(k))]
+        vals = [m[k] for m in done if finite(m.get(k))]
         r[k] = statistics.fmean(vals) if vals else None
-    values = [m["R_over_D"] for m in done if _finite(m.get("R_over_D"))]
+    values = [m["R_over_D"] for m in done if finite(m.get("R_over_D"))]
     r["R_over_D_values"] = values
     r["R_over_D_sd"] = statistics.stdev(values) if len(values) > 1 else None
     votes = Counter(m.get("breaking") for m in done)

@@ -16,6 +16,7 @@ Gradient: dW/dq = -5 alpha q (1 - q/2)^3, so
 which is smooth at r = 0; the force loops use F directly.
 """
 
+import functools
 import math
 
 import numba as nb
@@ -64,6 +65,7 @@ def boundary_kernel(r, h):
     return (1.77 / 32.0) * (1.0 + 2.5 * q + 2.0 * q * q) * t * t * t * t * t
 
 
+@functools.cache
 def lattice_gradient(dim: int, h_factor: float) -> float:
     """f = sum_j dx^d (x_j - x_i) dW_ij/dx_i over the square (cubic) lattice of spacing dx = 1, h = h_factor dx:
     the SPH derivative of the field x, which is 1 in the continuum.  Wendland C2 at h = 1.3 dx gives f = 0.9739
@@ -71,6 +73,7 @@ def lattice_gradient(dim: int, h_factor: float) -> float:
     k = np.arange(-6, 7)  # beyond the support 2h for h <= 3 dx
     grids = [g.ravel() for g in np.meshgrid(*([k] * dim), indexing="ij")]
     r = np.sqrt(sum(g**2 for g in grids))
-    F = np.array([wendland_f(ri, h_factor, wendland_alpha(dim, h_factor)) if ri > 0 else 0.0 for ri in r])
+    alpha = wendland_alpha(dim, h_factor)
+    F = np.array([wendland_f(ri, h_factor, alpha) if ri > 0 else 0.0 for ri in r])
     x = grids[0]
     return float(np.sum(x * F * (-x)))  # grad_i W_ij = F (r_i - r_j), r_i = 0

@@ -142,7 +142,7 @@ class _Study:
             return ""
 
         def reached(r):
-            if not isinstance(r.get("R_over_D"), float) or not math.isfinite(r["R_over_D"]):
+            if not ensemble.finite(r.get("R_over_D")):
                 return ""
             return (f" (stopped at t = {r['sim_time_s']:.2f} s; it had run up to R/D = {r['R_over_D']:.4f} at "
                     f"{r['t_runup_s']:.2f} s, breaking: {r['breaking']})")

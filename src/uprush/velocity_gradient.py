@@ -21,7 +21,7 @@ from .neighbours import offset
 def velocity_gradient(pos, vel, vol, first, end, idx, prm, grad):
     """Fill ``grad[i, a, b] = d u_a / d x_b`` for every fluid particle (volumes ``vol``) from its Verlet list."""
     h = prm[P.H]
-    alpha = prm[P.GRAD_ALPHA]
+    grad_alpha = prm[P.GRAD_ALPHA]  # alpha / f with physics.gradient_normalisation (forces)
     r2max = 4.0 * h * h
     for i in nb.prange(pos.shape[0]):
         gxx = gxy = gxz = gyx = gyy = gyz = gzx = gzy = gzz = 0.0
@@ -30,7 +30,7 @@ def velocity_gradient(pos, vel, vol, first, end, idx, prm, grad):
             dx, dy, dz, r2 = offset(pos[i, 0], pos[i, 1], pos[i, 2], pos, j)
             if r2 >= r2max:
                 continue
-            s = vol[j] * wendland_f(r2**0.5, h, alpha)
+            s = vol[j] * wendland_f(r2**0.5, h, grad_alpha)
             dux = s * (vel[j, 0] - vel[i, 0])
             duy = s * (vel[j, 1] - vel[i, 1])
             duz = s * (vel[j, 2] - vel[i, 2])

@@ -25,7 +25,7 @@ from .boundary import equilibrium_gap, hydrostatic_k
 from .kernels import lattice_gradient
 from .eos import tait_b
 from .tank import auto_height, auto_l1, expected_runup, piston_x, runup_law, smallest_runup, whole_spacings
-from .wavemaker import Goring
+from .wavemaker import THEORIES, SolitaryPaddle, paddle
 
 
 class _Section(BaseModel):
@@ -46,6 +46,11 @@ class TankSpec(_Section):
 
 class WaveSpec(_Section):
     height_ratio: float = Field(0.1, gt=0.0, le=0.78, description="solitary-wave height H/D")
+    theory: Literal[THEORIES] = Field(
+        "goring", description="the solitary wave the paddle pushes out: goring (first order, the paper's Eq. 17) or "
+        "grimshaw (third order: Goring's first-order stroke holds 5.7 % less water than this wave at H/D = 0.2, "
+        "so its wave is 0.90 H high; wavemaker)",
+    )
     settle_time: float = Field(3.0, ge=0.0, le=60.0, description="wait before the paddle starts (s)")
     settle_damping: Optional[float] = Field(
         None, ge=0.0, le=10.0, description="velocity damping time while settling (s); 0 = off; default: the "
@@ -388,7 +393,7 @@ def check(case: Case) -> list[str]:
     if case.tank.height is not None and height < D + max(R_min, 2 * dx):
         problems.append(f"tank.height = {height:g}: the beach (it reaches the tank top) is too short for the expected "
                         f"run-up, still water + R = {D + R_min:.3g} m; allowed: >= {D + max(R_min, 2 * dx):.3g} m")
-    wave = Goring(H, D, g, t_start=case.wave.settle_time)
+    wave = paddle(case.wave.theory, H, D, g, t_start=case.wave.settle_time)
     if case.tank.l1 is not None and case.tank.l1 < wave.travel + 4 * dx:
         problems.append(f"tank.l1 = {case.tank.l1:g}: the wave cannot fit the tank, the paddle travels "
                         f"{wave.travel:.3g} m; allowed: >= {wave.travel + 4 * dx:.3g} m (paddle travel + 4 dx)")
@@ -407,7 +412,7 @@ def check(case: Case) -> list[str]:
                         f"(density_diffusion.tait_root_minus_one); allowed: c0 >= {math.sqrt(140 * g * support):.3g} m/s "
                         "(physics.c0 or physics.c0_factor), or physics.diffusion_form = \"molteni-colagrossi\", "
                         "physics.density_filter = \"shepard\"")
-    l1 = whole_spacings(case.tank.l1 if case.tank.l1 is not None else auto_l1(H, D, g), dx)
+    l1 = whole_spacings(case.tank.l1 if case.tank.l1 is not None else auto_l1(H, D, g, case.wave.theory), dx)
     at = _toe_and_piston(case, l1)
     x_end = at.x_toe + height / math.tan(math.radians(beta))
     for i, xg in enumerate(case.output.gauges):
@@ -485,10 +490,10 @@ def resolve(case: Case) -> Resolved:
     R_law = runup_law(case.wave.height_ratio, beta)
     u_ref, c0 = speeds(case)
     mk_k, offset = wall_k(case, u_ref, c0)
-    l1 = case.tank.l1 if case.tank.l1 is not None else auto_l1(H, D, g)
+    l1 = case.tank.l1 if case.tank.l1 is not None else auto_l1(H, D, g, case.wave.theory)
     l1 = whole_spacings(l1, dx)
     height = case.tank.height if case.tank.height is not None else auto_height(H, D, beta, dx)
-    wave = Goring(H, D, g, t_start=case.wave.settle_time)
+    wave = paddle(case.wave.theory, H, D, g, t_start=case.wave.settle_time)
     arrival = wave_arrival(wave, l1, beta)
     if case.time.end_time is not None:
         end = case.time.end_time
@@ -512,7 +517,7 @@ def still_water_length(l1: float, D: float, beta_deg: float) -> float:
     return l1 + D / math.tan(math.radians(beta_deg))
 
 
-def wave_arrival(wave: Goring, l1: float, beta_deg: float) -> float:
+def wave_arrival(wave: SolitaryPaddle, l1: float, beta_deg: float) -> float:
     """When the crest reaches the still-water shoreline: it leaves the paddle at ``t_mid`` and crosses the
     still water (``still_water_length``) at the celerity C = sqrt(g (D + H)) (Eq. 16)."""
     return wave.t_mid + still_water_length(l1, wave.D, beta_deg) / wave.celerity

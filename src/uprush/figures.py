@@ -13,11 +13,11 @@ from .output import atomic_write_bytes  # noqa: E402
 
 
 def paddle_figure(path: Path, wave, t_rec=None, x_rec=None, u_rec=None, title=""):
-    """Paddle displacement (top) and velocity (bottom): Goring's solution and the recorded motion."""
+    """Paddle displacement (top) and velocity (bottom): the paddle's solution and the recorded motion."""
     t = np.linspace(wave.t_start - 0.1 * wave.duration, wave.t_start + 1.1 * wave.duration, 800)
     fig, (ax1, ax2) = plt.subplots(2, 1, sharex=True, figsize=(6, 5), dpi=110)
-    ax1.plot(t, wave.displacement(t), "k-", label="Goring (Eq. 17)")
-    ax2.plot(t, wave.velocity(t), "k-", label="Goring (Eq. 17)")
+    ax1.plot(t, wave.displacement(t), "k-", label=wave.label)
+    ax2.plot(t, wave.velocity(t), "k-", label=wave.label)
     if t_rec is not None and len(t_rec):
         ax1.plot(t_rec, x_rec, "r--", label="simulated paddle")
         ax2.plot(t_rec, u_rec, "r--", label="simulated paddle")

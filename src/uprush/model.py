@@ -42,7 +42,7 @@ from .neighbours import CellGrid, bin_particles, half_start, max_norm, neighbour
 from .tank import build_tank
 from .velocity_gradient import velocity_gradient
 from .viscosity import sps_stress
-from .wavemaker import Goring
+from .wavemaker import paddle
 
 LIST_MARGIN = 1.15  # Verlet-list radius / 2h: the skin 0.15 x 2h lets a list serve several steps
 CELLS_PER_RADIUS = 2  # list radius / cell side: finer cells test fewer candidates per list
@@ -68,7 +68,7 @@ class Model:
             wall_layers=wall_pressure.n_layers(dx, r.h) if self.adami else 1, rho0=ph.rho0, c0=r.c0, g=ph.g,
             beach_layer=case.tank.beach_layer,
         )
-        self.wave = Goring(r.H, case.tank.depth, ph.g, t_start=case.wave.settle_time)
+        self.wave = paddle(case.wave.theory, r.H, case.tank.depth, ph.g, t_start=case.wave.settle_time)
         damp = case.wave.settle_damping_time
         self.damping_until = self.wave.t_start if damp is None else min(damp, self.wave.t_start)
         self._paddle_at = (None, 0.0, 0.0)

@@ -41,7 +41,7 @@ from . import case as case_mod  # noqa: E402
 from . import study as study_mod  # noqa: E402
 from .breaking import grilli_limit, grilli_type, runup_breaking_limit, slope_parameter, washback_limit  # noqa: E402
 from .tank import runup_law  # noqa: E402
-from .wavemaker import Goring  # noqa: E402
+from .wavemaker import paddle  # noqa: E402
 
 DPI = 80
 REST_NOTE = ("R/D is the shoreline particle's height above the nominal depth D (the paper's definition); "
@@ -524,7 +524,8 @@ def _fig5(s, out) -> str | None:
     summ = json.loads((d / "summary.json").read_text())
     H, g = summ["resolved"]["H"], summ["case"]["physics"]["g"]
     tank = summ["tank"]
-    wave = Goring(H, summ["case"]["tank"]["depth"], g, t_start=summ["resolved"]["paddle_start"])
+    wave = paddle(summ["case"]["wave"].get("theory", "goring"), H, summ["case"]["tank"]["depth"], g,
+                  t_start=summ["resolved"]["paddle_start"])
     # The paper does not give its tank's length, so its clock cannot be matched; its first frame is "as the
     # wave is reaching the inclined beach", so t* is counted to put the crest at the toe at that frame.
     t_toe = wave.crest_time(tank["x_toe"], tank["x_piston"])

@@ -40,7 +40,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import eos
-from .wavemaker import Goring
+from .wavemaker import paddle
 
 
 def runup_law(H_over_D: float, beta_deg: float) -> float:
@@ -65,9 +65,9 @@ def smallest_runup(H_over_D: float, beta_deg: float) -> float:
     return min(expected_runup(H_over_D, beta_deg), 1.109 * H_over_D**0.583)
 
 
-def auto_l1(H: float, D: float, g: float = 9.81) -> float:
-    """Constant-depth length S + L/2 (see module docstring)."""
-    wave = Goring(H, D, g)
+def auto_l1(H: float, D: float, g: float = 9.81, theory: str = "goring") -> float:
+    """Constant-depth length S + L/2 (see module docstring) for the paddle of ``theory``."""
+    wave = paddle(theory, H, D, g)
     return wave.stroke + np.arccosh(np.sqrt(20.0)) / wave.k
 
 

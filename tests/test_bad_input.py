@@ -58,6 +58,7 @@ BAD = [
     ("wave-zero", _toml({"wave": {"height_ratio": 0.0}}), "wave.height_ratio"),
     ("wave-unresolved", _toml({"wave": {"height_ratio": 0.05}}), "wave.height_ratio"),
     ("settle-negative", _toml({"wave": {"settle_time": -1.0}}), "wave.settle_time"),
+    ("wave-theory", _toml({"wave": {"theory": "stokes"}}), "wave.theory"),
     ("damping-huge", _toml({"wave": {"settle_damping": 50.0}}), "wave.settle_damping"),
     ("spacing-zero", _toml({"particles": {"spacing": 0.0}}), "particles.spacing"),
     ("h-factor", _toml({"particles": {"h_factor": 3.0}}), "particles.h_factor"),

@@ -79,7 +79,9 @@ def test_amplitude(wave_run, request):
             "without the gradient normalisation 5.4-9.8 %, mean 7.3 %). The crest reads 1.0 H at 1 D and falls to "
             "0.90-0.94 H by 3-5 D, the same at D/dx = 30, with laminar viscosity, with delta = 0.02 and with Rayleigh's "
             "k for the paddle (0.5.17, measured); the still water reads D within 0.03 dx: no numerical dissipation that "
-            "falls with dx, and no gauge offset")))
+            "falls with dx, and no gauge offset. Nor is it Goring's first-order stroke (5.7 % less water than the "
+            "third-order wave of height H): the third-order paddle (wave.theory = grimshaw) reads 5.0-11.1 % under H at "
+            "5 D over the same four draws (0.5.18, measured)")))
     if param == "adami-h1.5":
         request.applymarker(pytest.mark.xfail(strict=False, reason=(
             "known defect: on Adami walls at h = 1.5 dx the crest at 5 D is 0.0348 m, 13 % under H (measured), "

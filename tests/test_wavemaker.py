@@ -75,8 +75,8 @@ def test_stroke_and_rest(theory, H_over_D):
 
 def test_goring_stroke_makes_a_lower_wave():
     """Goring's first-order stroke holds less water than the third-order wave of the same H: the wave of its
-    volume is 0.8968 H at H/D = 0.2 and 0.9382 H at H/D = 0.1 (to 1e-4; it is what the 2-D SPH wave reads, 0.90-0.93
-    H at 5-8 D); the inverse returns a Grimshaw stroke's own H (1e-10)."""
+    volume is 0.8968 H at H/D = 0.2 and 0.9382 H at H/D = 0.1 (to 1e-4, the third-order volume integrated by quad in
+    ``test_stroke_and_rest``); the inverse returns a Grimshaw stroke's own H (1e-10)."""
     D = 0.4
     for eps, ratio in [(0.2, 0.8968), (0.1, 0.9382)]:
         H = eps * D

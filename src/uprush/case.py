@@ -48,8 +48,8 @@ class WaveSpec(_Section):
     height_ratio: float = Field(0.1, gt=0.0, le=0.78, description="solitary-wave height H/D")
     theory: Literal[THEORIES] = Field(
         "goring", description="the solitary wave the paddle pushes out: goring (first order, the paper's Eq. 17) or "
-        "grimshaw (third order: Goring's first-order stroke holds 5.7 % less water than this wave at H/D = 0.2, "
-        "so its wave is 0.90 H high; wavemaker)",
+        "grimshaw (third order, Grimshaw 1971 / Fenton 1972: a stroke 6 % longer at H/D = 0.2, the volume of the "
+        "third-order wave of height H; wavemaker)",
     )
     settle_time: float = Field(3.0, ge=0.0, le=60.0, description="wait before the paddle starts (s)")
     settle_damping: Optional[float] = Field(

@@ -21,8 +21,8 @@ Two waves (``wave.theory``):
   (1972, J. Fluid Mech. 53).  Its volume is larger than the first-order wave's: at H/D = 0.2 Goring's
   stroke holds 5.7 % less water, so the wave it makes, once it has taken its permanent form with that
   volume, is by this theory 0.90 H high (0.94 H at H/D = 0.1; ``equivalent_height``).  The 2-D SPH wave at
-  H = 4 dx does not show the difference: its crest at 5 D reads 0.89-0.95 H with either paddle over four
-  realisations (docs/history.md, 0.5.18).
+  H = 4 dx does not show the difference: its crest at 5 D stands 0.90-0.99 H above the level ahead of it with
+  either paddle over four realisations (docs/history.md, 0.5.18).
 """
 
 from dataclasses import dataclass

@@ -39,13 +39,23 @@ THEORIES = ("goring", "grimshaw")
 @dataclass(frozen=True)
 class SolitaryPaddle:
     """Piston trajectory for a solitary wave of height ``H`` in depth ``D``, starting at ``t_start``.  A theory
-    gives ``k``, ``celerity``, ``stroke``, ``F_inf`` = F(inf) and, of theta or t = tanh(theta), the shape's
-    F(t) and f(t) (``_F``, ``_f``), the displacement X, the speed and the acceleration."""
+    gives ``k``, ``celerity`` and, of theta or t = tanh(theta), the shape's F(t) and f(t) (``_F``, ``_f``), the
+    displacement X, the speed and the acceleration; F(inf) and the stroke follow from them."""
 
     H: float
     D: float
     g: float = 9.81
     t_start: float = 0.0
+
+    @property
+    def F_inf(self) -> float:
+        """F(inf) = int_0^inf f d theta, the shape's half volume over k D."""
+        return float(self._F(1.0))
+
+    @property
+    def stroke(self) -> float:
+        """Full stroke S = 2 F(inf) / k of the infinite trajectory: the wave's volume over D."""
+        return 2.0 * self.F_inf / self.k
 
     @property
     def duration(self) -> float:
@@ -134,12 +144,8 @@ class Goring(SolitaryPaddle):
 
     @property
     def stroke(self) -> float:
-        """Full stroke S = 2H/(kD) of the infinite trajectory."""
+        """Full stroke S = 2H/(kD), the paper's closed form of 2 F(inf) / k (kept in this order: the same bits)."""
         return 2.0 * self.H / (self.k * self.D)
-
-    @property
-    def F_inf(self) -> float:
-        return self.H / self.D
 
     def _F(self, t):
         return self.H / self.D * t
@@ -189,15 +195,6 @@ class Grimshaw(SolitaryPaddle):
     def celerity(self) -> float:
         e = self._eps
         return np.sqrt(self.g * self.D * (1.0 + e - e * e / 20.0 - 3.0 / 70.0 * e**3))
-
-    @property
-    def F_inf(self) -> float:
-        return float(self._F(1.0))
-
-    @property
-    def stroke(self) -> float:
-        """Full stroke S = 2 F(inf) / k."""
-        return 2.0 * self.F_inf / self.k
 
     def _F(self, t):
         e = self._eps

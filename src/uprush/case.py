@@ -271,7 +271,7 @@ def load(name_or_path: str | Path) -> Case:
 # later change of a default cannot make an old result pass for the new physics.
 ADDED_SINCE_0_4 = {
     ("wave", "settle_damping_time"): None, ("tank", "beach_layer"): "lattice", ("physics", "wall_friction"): 0.0,
-    ("physics", "gradient_normalisation"): "none",
+    ("physics", "gradient_normalisation"): "none", ("wave", "theory"): "goring",
 }
 
 
@@ -282,7 +282,12 @@ def load_stored(path: str | Path) -> Case:
 
 def stored_from_toml(text: str) -> Case:
     """``load_stored`` for TOML text (a checkpoint's case)."""
-    data = tomllib.loads(text)
+    return stored_from_dict(tomllib.loads(text))
+
+
+def stored_from_dict(data: dict) -> Case:
+    """``load_stored`` for a case already parsed (a ``summary.json``'s ``case``); ``data`` is not changed."""
+    data = {k: dict(v) if isinstance(v, dict) else v for k, v in data.items()}
     for (section, key), value in ADDED_SINCE_0_4.items():
         data.setdefault(section, {}).setdefault(key, value)
     return from_dict(data)

@@ -522,10 +522,10 @@ def _fig5(s, out) -> str | None:
 
     entries = [(float(t), f) for t, f in re.findall(r'timestep="([^"]+)"[^>]*file="([^"]+)"', pvd.read_text())]
     summ = json.loads((d / "summary.json").read_text())
-    H, g = summ["resolved"]["H"], summ["case"]["physics"]["g"]
+    c = case_mod.stored_from_dict(summ["case"])
+    H, g = summ["resolved"]["H"], c.physics.g
     tank = summ["tank"]
-    wave = paddle(summ["case"]["wave"].get("theory", "goring"), H, summ["case"]["tank"]["depth"], g,
-                  t_start=summ["resolved"]["paddle_start"])
+    wave = paddle(c.wave.theory, H, c.tank.depth, g, t_start=summ["resolved"]["paddle_start"])
     # The paper does not give its tank's length, so its clock cannot be matched; its first frame is "as the
     # wave is reaching the inclined beach", so t* is counted to put the crest at the toe at that frame.
     t_toe = wave.crest_time(tank["x_toe"], tank["x_piston"])

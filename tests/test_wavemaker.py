@@ -84,13 +84,13 @@ def test_goring_stroke_makes_a_lower_wave():
         assert equivalent_height(D * Grimshaw(H, D).stroke, D) == pytest.approx(H, rel=1e-10)
 
 
-def test_velocity_is_derivative_of_displacement():
-    for theory in THEORIES:
-        w = paddle(theory, 0.04, 0.4, t_start=0.5)
-        t = np.linspace(w.t_start + 0.01, w.t_start + w.duration - 0.01, 500)
-        eps = 1e-6
-        fd = (w.displacement(t + eps) - w.displacement(t - eps)) / (2 * eps)
-        np.testing.assert_allclose(w.velocity(t), fd, rtol=1e-6, atol=1e-9)
+@pytest.mark.parametrize("theory", THEORIES)
+def test_velocity_is_derivative_of_displacement(theory):
+    w = paddle(theory, 0.04, 0.4, t_start=0.5)
+    t = np.linspace(w.t_start + 0.01, w.t_start + w.duration - 0.01, 500)
+    eps = 1e-6
+    fd = (w.displacement(t + eps) - w.displacement(t - eps)) / (2 * eps)
+    np.testing.assert_allclose(w.velocity(t), fd, rtol=1e-6, atol=1e-9)
 
 
 @pytest.mark.parametrize("theory", THEORIES)

@@ -508,6 +508,33 @@ def test_against_law_divides_by_eq18_per_beach():
     assert report.against_law(rows[2:]) == []
 
 
+def test_growth_exponent_fits_each_beach_and_the_lab():
+    """R/D = a (H/D)^b per beach and depth: a model growing as the law (b = 5/4) and a paper growing as 2 (H/D)^0.9
+    give those coefficients and exponents (to the table's four digits); a beach with two heights, or with only run-up
+    breakers, is left out; the lab's non-breaking 1:19.85 runs (shared/validation) grow with b = 1.01, as
+    shared/validation/runup_law_check.md finds."""
+    from uprush import report, validation
+    from uprush.tank import runup_law
+
+    rows = [dict(H_over_D=h, beta_deg=25.0, depth_m=0.4, R_over_D=runup_law(h, 25.0), paper_R_over_D=2.0 * h**0.9,
+                 breaking="none") for h in (0.1, 0.15, 0.2)]
+    rows += [dict(H_over_D=h, beta_deg=10.0, depth_m=0.4, R_over_D=1.0, paper_R_over_D=1.0, breaking="none")
+             for h in (0.1, 0.2)]
+    rows += [dict(H_over_D=h, beta_deg=5.0, depth_m=0.4, R_over_D=h, paper_R_over_D=h, breaking="runup")
+             for h in (0.1, 0.2, 0.3)]
+    md = "\n".join(report.growth(rows, None))
+    line = next(ln for ln in md.splitlines() if ln.startswith("| 25 "))
+    a25 = 2.831 * np.sqrt(1 / np.tan(np.radians(25.0)))
+    assert line == report._md_table(["x"] * 7, [[25.0, 0.4, "0.1 0.15 0.2", a25, 1.25, 2.0, 0.9]]).splitlines()[-1]
+    assert "| 10 " not in md and "| 5 " not in md and "laboratory" not in md
+    assert report.growth(rows[3:], None) == []
+    vfolder = validation.find()
+    if vfolder is None:
+        pytest.skip("no validation data (shared/validation)")
+    md = "\n".join(report.growth(rows, vfolder))
+    assert "29 non-breaking runs" in md and "b = **1.01**" in md
+
+
 def test_2d_against_3d_pairs_the_cases_both_studies_finished():
     """The report sets each case that a 2-D and a 3-D study of one kind both finished with the same physics side
     by side (3-D vs 2-D and each vs the paper, in % of the reference), and puts the finest 3-D level against the

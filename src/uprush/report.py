@@ -315,6 +315,7 @@ def parameter(s: _Study, out: Path, vfolder) -> str:
                f"{len(d) - len(calm)} of them break in the backwash"
                + (f", and the {len(calm)} that never break give a mean |diff| of {calm.mean():.1f} %." if calm.size else ".")]
     md += against_law([r for r in t2 if r["status"] == "done"])
+    md += growth([r for r in t2 if r["status"] == "done"], vfolder)
     md += similarity([r for r in t2 if r["status"] == "done"])
     extra = [r for r in s.done if r.get("paper_R_over_D") is None]
     if extra:
@@ -358,6 +359,38 @@ def against_law(rows) -> list[str]:
             "by the law's value, per beach and depth.", "",
             _md_table(["β (°)", "D (m)", "H/D", "model / law, mean", "min", "max", "paper / law, mean", "min", "max"],
                       table)]
+
+
+def growth(rows, vfolder) -> list[str]:
+    """How run-up grows with wave height: for each beach and depth with three or more wave heights among the Table 2
+    cases that do not break during run-up, the exponent b of R/D = a (H/D)^b (``power_fit``) of the model and of the
+    paper, against the law's 5/4 (Eq. 18) and, where the lab data are found, the exponent of the 1:19.85 beach's
+    non-breaking runs (Synolakis 1987); Markdown lines (none without such a beach)."""
+    groups: dict[tuple, list] = {}
+    for r in rows:
+        if r["breaking"] != "runup":
+            groups.setdefault((r["beta_deg"], r["depth_m"]), []).append(r)
+    table = []
+    for (beta, depth), rs in sorted(groups.items()):
+        if len({r["H_over_D"] for r in rs}) < 3:
+            continue
+        rs = sorted(rs, key=lambda r: r["H_over_D"])
+        (am, bm), (ap, bp) = power_fit(rs, "R_over_D"), power_fit(rs, "paper_R_over_D")
+        table.append([beta, depth, " ".join(f"{r['H_over_D']:g}" for r in rs), am, bm, ap, bp])
+    if not table:
+        return []
+    md = ["", "How run-up grows with wave height: R/D = a (H/D)^b fitted per beach and depth to the same cases "
+          "(Eq. 18 has b = 5/4 and a = 2.831 √cot β).", "",
+          _md_table(["β (°)", "D (m)", "H/D", "model a", "model b", "paper a", "paper b"], table)]
+    if vfolder is not None:
+        lab = validation.runup(vfolder)
+        calm = lab["breaking"] == 0
+        a, b = power_fit([{"H_over_D": h, "R_over_D": v} for h, v in zip(lab["H_over_d"][calm], lab["R_over_d"][calm])],
+                         "R_over_D")
+        md += ["", f"The laboratory's {int(calm.sum())} non-breaking runs on the 1:19.85 beach (Synolakis 1987, "
+               f"H/d {lab['H_over_d'][calm].min():g}-{lab['H_over_d'][calm].max():g}) grow with b = **{b:.2f}** "
+               f"(a = {a:.2f}), not 5/4: there the law over-predicts the run-up more, the higher the wave."]
+    return md
 
 
 def similarity(rows) -> list[str]:

@@ -314,9 +314,8 @@ def parameter(s: _Study, out: Path, vfolder) -> str:
                f"max {d.max():.1f} %, {int((d <= 20).sum())} within 20 % of Table 2; "
                f"{len(d) - len(calm)} of them break in the backwash"
                + (f", and the {len(calm)} that never break give a mean |diff| of {calm.mean():.1f} %." if calm.size else ".")]
-    md += against_law([r for r in t2 if r["status"] == "done"])
-    md += growth([r for r in t2 if r["status"] == "done"], vfolder)
-    md += similarity([r for r in t2 if r["status"] == "done"])
+    done = [r for r in t2 if r["status"] == "done"]
+    md += against_law(done) + growth(done, vfolder) + similarity(done)
     extra = [r for r in s.done if r.get("paper_R_over_D") is None]
     if extra:
         md += ["", "Cases beyond Table 2 (breaking waves, other beaches):", ""]
@@ -337,17 +336,22 @@ def parameter(s: _Study, out: Path, vfolder) -> str:
     return "\n".join(md)
 
 
-def against_law(rows) -> list[str]:
-    """The model and the paper against theory: for each beach and depth, the mean ratio of R/D to the run-up law
-    (Eq. 18, Synolakis 1987, for non-breaking waves) over the Table 2 cases that do not break during run-up;
-    Markdown lines (none without such cases)."""
+def _unbroken_by_beach(rows) -> list[tuple[tuple, list]]:
+    """The rows that do not break during run-up, where the run-up law holds, grouped by (beta, D) in that order,
+    each group in increasing H/D."""
     groups: dict[tuple, list] = {}
     for r in rows:
         if r["breaking"] != "runup":
             groups.setdefault((r["beta_deg"], r["depth_m"]), []).append(r)
+    return [(key, sorted(rs, key=lambda r: r["H_over_D"])) for key, rs in sorted(groups.items())]
+
+
+def against_law(rows) -> list[str]:
+    """The model and the paper against theory: for each beach and depth, the mean ratio of R/D to the run-up law
+    (Eq. 18, Synolakis 1987, for non-breaking waves) over the Table 2 cases that do not break during run-up;
+    Markdown lines (none without such cases)."""
     table = []
-    for (beta, depth), rs in sorted(groups.items()):
-        rs = sorted(rs, key=lambda r: r["H_over_D"])
+    for (beta, depth), rs in _unbroken_by_beach(rows):
         law = np.array([runup_law(r["H_over_D"], beta) for r in rs])
         model = np.array([r["R_over_D"] for r in rs]) / law
         paper = np.array([r["paper_R_over_D"] for r in rs]) / law
@@ -366,15 +370,10 @@ def growth(rows, vfolder) -> list[str]:
     cases that do not break during run-up, the exponent b of R/D = a (H/D)^b (``power_fit``) of the model and of the
     paper, against the law's 5/4 (Eq. 18) and, where the lab data are found, the exponent of the 1:19.85 beach's
     non-breaking runs (Synolakis 1987); Markdown lines (none without such a beach)."""
-    groups: dict[tuple, list] = {}
-    for r in rows:
-        if r["breaking"] != "runup":
-            groups.setdefault((r["beta_deg"], r["depth_m"]), []).append(r)
     table = []
-    for (beta, depth), rs in sorted(groups.items()):
+    for (beta, depth), rs in _unbroken_by_beach(rows):
         if len({r["H_over_D"] for r in rs}) < 3:
             continue
-        rs = sorted(rs, key=lambda r: r["H_over_D"])
         (am, bm), (ap, bp) = power_fit(rs, "R_over_D"), power_fit(rs, "paper_R_over_D")
         table.append([beta, depth, " ".join(f"{r['H_over_D']:g}" for r in rs), am, bm, ap, bp])
     if not table:

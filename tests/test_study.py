@@ -440,6 +440,21 @@ def test_set_wins_over_the_studys_per_dimension_settings():
     assert {p.case.particles.spacing for p in study.plan(spec, 2, where).cases} == {0.03}
 
 
+def test_set_of_the_experiment_drops_the_papers_numbers():
+    """--set wave.height_ratio=0.65 on the convergence study runs another wave than Table 1's, so its cases lose
+    the paper's numbers (the report would otherwise set H/D = 0.65 beside the paper's H/D = 0.1); numerical and
+    model overrides keep them."""
+    spec, where = study.load("convergence")
+    assert all(c.paper.get("R_over_D") for c in spec.case)
+    for kept in (["particles.h_factor=1.5"], ["physics.viscosity=laminar"]):
+        assert all(c.paper.get("R_over_D") for c in study.with_settings(spec, kept).case)
+    for key in study.EXPERIMENT_KEYS:
+        value = {"tank.depth": 0.2, "tank.beach_angle_deg": 25.0, "wave.height_ratio": 0.65}[key]
+        other = study.with_settings(spec, [f"{key}={value}"])
+        plan = study.plan(other, 2, where)
+        assert plan.cases and not any(p.paper for p in plan.cases)
+
+
 def test_set_of_a_varied_key_is_refused():
     """--set of a key the study varies (the convergence grid's spacing, the parameter cases' H/D) would run
     every case with one value under labels naming others: refused, naming the key."""
@@ -608,6 +623,32 @@ def test_resolution_pairs_one_case_at_two_spacings():
     assert ("**2**; within 20 % of Table 2 **0** at the coarser spacing and **2** at the finer; "
             "mean |diff| 24.3 % and **16.6 %**, max 25.9 % and 17.0 %.") in md
     assert report.resolution(report._spacing_pairs([coarse])) == []
+
+
+def test_ladder_extrapolates_one_case_at_three_spacings():
+    """A case finished at D/dx = 20, 40 and 80 with R/D = 2 - 4 dx^2 / D^2 (exact second order) gets its
+    Richardson limit 2 and order 2 (to 1e-9); a case at two spacings only, or linked to another by no pair (other
+    physics), makes no ladder of its own."""
+    from uprush import report
+
+    def row(label, dx, rd, visc="sps"):
+        return dict(label=label, dim=2, depth_m=0.4, spacing_m=dx, R_over_D=rd, paper_R_over_D=None,
+                    breaking="none", visc=visc)
+
+    sps = [row("HD0.65", 0.4 / n, 2.0 - 4.0 / n**2) for n in (20, 40, 80)]
+    two = [row("HD0.2", 0.02, 0.50), row("HD0.2", 0.01, 0.52)]
+    laminar = [row("HD0.65", 0.4 / n, 1.0 - 1.0 / n) for n in (20, 40)]
+    pairs = [(sps[0], sps[1]), (sps[1], sps[2]), (sps[0], sps[2]), (two[0], two[1]), (laminar[0], laminar[1])]
+    md = "\n".join(report.ladders(pairs))
+    line = [ln for ln in md.splitlines() if "| HD0.65 |" in ln]
+    assert len(line) == 1 and "| 20 / 40 / 80 |" in line[0] and "HD0.2" not in md
+    cells = [c.strip() for c in line[0].split("|")]
+    assert float(cells[6]) == pytest.approx(2.0, rel=1e-3) and float(cells[7]) == pytest.approx(2.0, rel=1e-4)
+    from uprush import richardson
+
+    ext = richardson.extrapolate([r["spacing_m"] for r in sps], [r["R_over_D"] for r in sps])
+    assert ext.order == pytest.approx(2.0, abs=1e-9) and ext.value == pytest.approx(2.0, abs=1e-9)
+    assert report.ladders(pairs[3:]) == []
 
 
 def test_report_sets_apart_two_studies_of_one_kind_and_dimension(on_cluster, tmp_path):

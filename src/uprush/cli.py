@@ -276,6 +276,10 @@ def study(
                          "give --validation PATH (the folder with the Synolakis 1987 files) or set $UPRUSH_VALIDATION")
         study_mod.claim(out, spec, dim, where)
         typer.echo(f"uprush study {spec.name} ({dim}-D) into {out}")
+        other = sorted({item.split("=", 1)[0].strip() for item in settings or []} & set(study_mod.EXPERIMENT_KEYS))
+        if other:
+            typer.echo(f"  --set {', '.join(other)}: not the experiment the paper's numbers are for; the table and "
+                       f"the report leave them out")
         signal.signal(signal.SIGTERM, signal.default_int_handler)  # a batch system's TERM stops it like Ctrl-C
         try:
             rows = sweep.run(out, plan, opts, checkpoint_every=checkpoint_every, progress=progress, log=typer.echo,

@@ -813,6 +813,40 @@ def resolution(pairs) -> list[str]:
     return md
 
 
+def ladders(pairs) -> list[str]:
+    """One case at three or more spacings: the rows that ``pairs`` (``_spacing_pairs``) link, grouped so that a
+    group holds one physics (a pair agrees in everything but the spacing), R/D at each spacing, coarsest first, and
+    the Richardson extrapolation of the three finest (``richardson``: apparent order, R/D(dx -> 0), the finest
+    level's grid convergence index).  Markdown lines (none without such a case)."""
+    groups: list[list] = []
+    for a, b in pairs:  # the groups that hold a or b become one, with both
+        hit = [g for g in groups if any(r is a or r is b for r in g)]
+        merged = [r for g in hit for r in g]
+        merged += [r for r in (a, b) if not any(r is q for q in merged)]
+        groups = [g for g in groups if not any(g is h for h in hit)] + [merged]
+    table = []
+    for rows in groups:
+        by_dx = {r["spacing_m"]: r for r in rows}
+        if len(by_dx) < 3:
+            continue
+        dx = sorted(by_dx, reverse=True)
+        rd = [by_dx[x]["R_over_D"] for x in dx]
+        ext = richardson.extrapolate(dx, rd)
+        finest = by_dx[dx[-1]]
+        table.append([f"{finest['dim']}-D", finest["label"], " / ".join(f"{finest['depth_m'] / x:.3g}" for x in dx),
+                      " / ".join(f"{v:.4g}" for v in rd), " / ".join(f"{_rel(b, a):+.1f}" for a, b in zip(rd, rd[1:])),
+                      ext.order if ext else None, ext.value if ext else None, 100 * ext.gci_fine if ext else None,
+                      finest.get("paper_R_over_D"), " / ".join(by_dx[x]["breaking"] for x in dx)])
+    if not table:
+        return []
+    return ["## Resolution: one case at three or more spacings", "",
+            "Each case finished at three or more spacings Δ with the same physics otherwise, coarsest first, and the "
+            "Richardson extrapolation of the three finest (Celik et al. 2008; none where the results oscillate or "
+            "fit no order in [0.1, 10]).", "",
+            _md_table(["dim", "case", "D/Δ", "R/D", "change per refinement %", "order p", "R/D (Δ → 0)",
+                       "GCI finest %", "paper R/D", "breaking"], sorted(table, key=lambda t: (t[0], t[1])))]
+
+
 def build(d: Path, validation_path: str | Path | None = None) -> Path:
     """Write ``d/report/report.md`` (and its figures); return its path."""
     d = Path(d)
@@ -842,7 +876,8 @@ def build(d: Path, validation_path: str | Path | None = None) -> Path:
                 md += ["## Paddle motion (Fig. 2)", "", f"Case `{r['label']}` of `{s.spec.name}` ({s.tag}):",
                        "", f"![paddle]({paddle})", ""]
     md += dimensions(*_dimension_pairs(studies))
-    md += resolution(_spacing_pairs(studies))
+    pairs = _spacing_pairs(studies)
+    md += resolution(pairs) + ladders(pairs)
     path = out / "report.md"
     output.atomic_write_text(path, "\n".join(md) + "\n")
     return path

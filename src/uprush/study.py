@@ -139,10 +139,18 @@ def load(name_or_path: str | Path) -> tuple[StudySpec, Path | None]:
         raise StudyError([f"{'.'.join(str(p) for p in e['loc']) or 'study'}: {e['msg']}" for e in err.errors()]) from None
 
 
+# The fields that define the laboratory experiment a paper's number was measured for (Tables 1-3): overriding
+# one of them runs another experiment, so the cases' paper numbers no longer apply.
+EXPERIMENT_KEYS = ("tank.depth", "tank.beach_angle_deg", "wave.height_ratio")
+
+
 def with_settings(spec: StudySpec, settings: list[str]) -> StudySpec:
     """The study with ``section.key=value`` overrides (TOML values, bare strings allowed) that win over the
     study's own: added to its [set] and to every per-dimension table (the study's and each case's), which
-    ``plan`` applies last.  A key the study varies (its grid, a case's [set]) is refused."""
+    ``plan`` applies last.  A key the study varies (its grid, a case's [set]) is refused.  An override of one
+    of ``EXPERIMENT_KEYS`` (say, the convergence study for another wave height) drops the cases' paper
+    numbers, which were measured for the experiment as the study defines it; numerical and model overrides
+    (spacing, viscosity, walls) keep them."""
     extra = {}
     for item in settings:
         if "=" not in item:
@@ -157,8 +165,9 @@ def with_settings(spec: StudySpec, settings: list[str]) -> StudySpec:
         raise StudyError([f"--set {key}: the study varies this key from case to case (its cases' labels name the "
                           f"values), so one value for all would run every case alike; pick cases with --only, or "
                           f"write a study file" for key in clash])
-    cases = [entry.model_copy(update={"dim2": {**entry.dim2, **extra}, "dim3": {**entry.dim3, **extra}})
-             for entry in spec.case]
+    other_experiment = any(key in EXPERIMENT_KEYS for key in extra)
+    cases = [entry.model_copy(update={"dim2": {**entry.dim2, **extra}, "dim3": {**entry.dim3, **extra},
+                                      **({"paper": {}} if other_experiment else {})}) for entry in spec.case]
     return spec.model_copy(update={"set": {**spec.set, **extra}, "dim2": {**spec.dim2, **extra},
                                    "dim3": {**spec.dim3, **extra}, "case": cases})
 

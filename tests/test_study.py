@@ -440,19 +440,27 @@ def test_set_wins_over_the_studys_per_dimension_settings():
     assert {p.case.particles.spacing for p in study.plan(spec, 2, where).cases} == {0.03}
 
 
-def test_set_of_the_experiment_drops_the_papers_numbers():
+def test_set_of_the_experiment_drops_the_papers_numbers(tmp_path):
     """--set wave.height_ratio=0.65 on the convergence study runs another wave than Table 1's, so its cases lose
-    the paper's numbers (the report would otherwise set H/D = 0.65 beside the paper's H/D = 0.1); numerical and
-    model overrides keep them."""
+    the paper's numbers (the report would otherwise set H/D = 0.65 beside the paper's H/D = 0.1), and a store of
+    Table 1 refuses it; the study's own value, or a numerical or model override, keeps them.  The bp4 study, the
+    laboratory's beach, refuses another experiment."""
     spec, where = study.load("convergence")
     assert all(c.paper.get("R_over_D") for c in spec.case)
-    for kept in (["particles.h_factor=1.5"], ["physics.viscosity=laminar"]):
+    for kept in (["particles.h_factor=1.5"], ["physics.viscosity=laminar"], ["wave.height_ratio=0.1"]):
         assert all(c.paper.get("R_over_D") for c in study.with_settings(spec, kept).case)
-    for key in study.EXPERIMENT_KEYS:
-        value = {"tank.depth": 0.2, "tank.beach_angle_deg": 25.0, "wave.height_ratio": 0.65}[key]
+    for key, value in {"tank.depth": 0.2, "tank.beach_angle_deg": 25.0, "wave.height_ratio": 0.65}.items():
         other = study.with_settings(spec, [f"{key}={value}"])
+        assert study.experiment_overrides(spec, {key: value}) == {key: value}
         plan = study.plan(other, 2, where)
         assert plan.cases and not any(p.paper for p in plan.cases)
+    study.claim(tmp_path / "t1", spec, 2, where)
+    with pytest.raises(study.StudyError, match="HD0.65"):
+        study.claim(tmp_path / "t1", study.with_settings(spec, ["wave.height_ratio=0.65"]), 2, where)
+    study.claim(tmp_path / "t1", study.with_settings(spec, ["physics.walls=adami"]), 2, where)
+    bp4, _ = study.load("bp4")
+    with pytest.raises(study.StudyError, match="tank.beach_angle_deg.*laboratory"):
+        study.with_settings(bp4, ["tank.beach_angle_deg=5"])
 
 
 def test_set_of_a_varied_key_is_refused():
@@ -626,28 +634,27 @@ def test_resolution_pairs_one_case_at_two_spacings():
 
 
 def test_ladder_extrapolates_one_case_at_three_spacings():
-    """A case finished at D/dx = 20, 40 and 80 with R/D = 2 - 4 dx^2 / D^2 (exact second order) gets its
-    Richardson limit 2 and order 2 (to 1e-9); a case at two spacings only, or linked to another by no pair (other
-    physics), makes no ladder of its own."""
+    """A case finished at D/dx = 20, 40 and 80 with R/D = 1.5 - 4 dx^2 / D^2 (exact second order) gets its change
+    per refinement (+0.50 %, +0.13 %), order 2, Richardson limit 1.5 and the finest level's grid convergence index
+    1.25 |e21 / phi1| / (2^2 - 1) = 0.0521 %; a case at two spacings, or linked to the others by no pair (other
+    physics, here the laminar rows of the same label), makes no ladder of its own."""
     from uprush import report
 
-    def row(label, dx, rd, visc="sps"):
-        return dict(label=label, dim=2, depth_m=0.4, spacing_m=dx, R_over_D=rd, paper_R_over_D=None,
-                    breaking="none", visc=visc)
+    def row(label, n, rd):
+        return dict(label=label, dim=2, depth_m=0.4, spacing_m=0.4 / n, R_over_D=rd, paper_R_over_D=None,
+                    breaking="none")
 
-    sps = [row("HD0.65", 0.4 / n, 2.0 - 4.0 / n**2) for n in (20, 40, 80)]
-    two = [row("HD0.2", 0.02, 0.50), row("HD0.2", 0.01, 0.52)]
-    laminar = [row("HD0.65", 0.4 / n, 1.0 - 1.0 / n) for n in (20, 40)]
+    sps = [row("HD0.65", n, 1.5 - 4.0 / n**2) for n in (20, 40, 80)]
+    two = [row("HD0.2", 20, 0.50), row("HD0.2", 40, 0.52)]
+    laminar = [row("HD0.65", n, 1.0 - 1.0 / n) for n in (20, 40)]
     pairs = [(sps[0], sps[1]), (sps[1], sps[2]), (sps[0], sps[2]), (two[0], two[1]), (laminar[0], laminar[1])]
-    md = "\n".join(report.ladders(pairs))
-    line = [ln for ln in md.splitlines() if "| HD0.65 |" in ln]
-    assert len(line) == 1 and "| 20 / 40 / 80 |" in line[0] and "HD0.2" not in md
-    cells = [c.strip() for c in line[0].split("|")]
-    assert float(cells[6]) == pytest.approx(2.0, rel=1e-3) and float(cells[7]) == pytest.approx(2.0, rel=1e-4)
-    from uprush import richardson
-
-    ext = richardson.extrapolate([r["spacing_m"] for r in sps], [r["R_over_D"] for r in sps])
-    assert ext.order == pytest.approx(2.0, abs=1e-9) and ext.value == pytest.approx(2.0, abs=1e-9)
+    lines = [ln for ln in "\n".join(report.ladders(pairs)).splitlines() if ln.startswith("| 2-D")]
+    assert len(lines) == 1
+    cells = [c.strip() for c in lines[0].split("|")[1:-1]]
+    assert cells[:5] == ["2-D", "HD0.65", "20 / 40 / 80", "1.49 / 1.498 / 1.499", "+0.5 / +0.1"]
+    order, limit, gci = map(float, cells[5:8])
+    assert order == pytest.approx(2.0, rel=1e-3) and limit == pytest.approx(1.5, rel=1e-3)
+    assert gci == pytest.approx(100 * 1.25 * (0.0025 - 0.000625) / (1.5 - 0.000625) / 3, rel=1e-3)
     assert report.ladders(pairs[3:]) == []
 
 

@@ -253,15 +253,16 @@ def study(
         except ValueError as err:
             _fail(2, str(err))
         spec, where = study_mod.load(name)
-        spec = study_mod.with_settings(spec, settings or [])
-        out = out or Path("runs") / f"{spec.name}-{dim}d"
+        other = study_mod.experiment_overrides(spec, study_mod.parse_settings(settings or []), where)
+        spec = study_mod.with_settings(spec, settings or [], where)
+        out = out or Path("runs") / "-".join([spec.name, f"{dim}d", *([study_mod.label(other)] if other else [])])
         spec, runs = study_mod.with_realisations(spec, realisations, out, dim)
         plan = study_mod.plan(spec, dim, where)
         chosen = study_mod.select(plan, only or [], runs)  # a pattern that matches nothing fails before any work
         if forecast:
             from . import forecast as forecast_mod
 
-            study_mod.check_store(out, spec, dim)  # what the study would refuse, the forecast refuses
+            study_mod.check_store(out, spec, dim, where)  # what the study would refuse, the forecast refuses
             f = forecast_mod.Forecast(out, plan, chosen, threads)
             for line in f.lines(spec.name, None if scheduler else sweep.concurrency(opts)):
                 typer.echo(line)
@@ -276,10 +277,9 @@ def study(
                          "give --validation PATH (the folder with the Synolakis 1987 files) or set $UPRUSH_VALIDATION")
         study_mod.claim(out, spec, dim, where)
         typer.echo(f"uprush study {spec.name} ({dim}-D) into {out}")
-        other = sorted({item.split("=", 1)[0].strip() for item in settings or []} & set(study_mod.EXPERIMENT_KEYS))
         if other:
-            typer.echo(f"  --set {', '.join(other)}: not the experiment the paper's numbers are for; the table and "
-                       f"the report leave them out")
+            typer.echo(f"  --set {', '.join(other)}: another experiment than the one the paper's numbers are for; the "
+                       f"table and the report leave them out")
         signal.signal(signal.SIGTERM, signal.default_int_handler)  # a batch system's TERM stops it like Ctrl-C
         try:
             rows = sweep.run(out, plan, opts, checkpoint_every=checkpoint_every, progress=progress, log=typer.echo,

@@ -65,16 +65,18 @@ def discover(d: Path) -> list[Path]:
     return sorted(p.parent for p in d.glob(f"*/{study_mod.STUDY_FILE}"))
 
 
-def _md_table(header, rows) -> str:
-    def fmt(v):
-        if v is None or (isinstance(v, float) and not math.isfinite(v)):
-            return "–"
-        if isinstance(v, float):
-            return f"{v:.4g}"
-        return str(v)
+def _fmt(v) -> str:
+    """A table cell: four significant digits, "–" for a missing or non-finite number."""
+    if v is None or (isinstance(v, float) and not math.isfinite(v)):
+        return "–"
+    if isinstance(v, float):
+        return f"{v:.4g}"
+    return str(v)
 
+
+def _md_table(header, rows) -> str:
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    lines += ["| " + " | ".join(fmt(v) for v in r) + " |" for r in rows]
+    lines += ["| " + " | ".join(_fmt(v) for v in r) + " |" for r in rows]
     return "\n".join(lines)
 
 
@@ -282,7 +284,7 @@ def convergence(s: _Study, out: Path, vfolder) -> str:
     ax.set_ylabel("R/D")
     ax.invert_xaxis()
     ax.legend()
-    ax.set_title(f"Convergence, β = 20°, H/D = 0.1 ({s.tag})", fontsize=10)
+    ax.set_title(f"Convergence, β = {rows[0]['beta_deg']:g}°, H/D = {rows[0]['H_over_D']:g} ({s.tag})", fontsize=10)
     md += ["", f"![convergence]({_save(fig, out / f'table1_convergence_{s.slug}.png')})"]
     return "\n".join(md)
 
@@ -609,7 +611,8 @@ def viscosity(s: _Study, out: Path, vfolder) -> str:
         table.append([r["H_over_D"], r["viscosity"], v["R_over_D"], r.get("paper_R_over_D"),
                       _rel(v["R_over_D"], r.get("paper_R_over_D")), v["u_max"], r.get("paper_u_max"), v["omega_max"],
                       r.get("paper_omega_max"), "yes" if back else ("no" if back is not None else None),
-                      "no" if r.get("paper_u_max_in_runup") else "yes", r["status"]])
+                      None if r.get("paper_u_max") is None else "no" if r.get("paper_u_max_in_runup") else "yes",
+                      r["status"]])
     md.append(_md_table(["H/D", "viscosity", "R/D", "paper", "diff %", "u_max (m/s)", "paper", "ω_max (1/s)", "paper",
                          "u_max in backwash", "paper", "status"], table))
     md += ["", "ω_max and u_max are taken over particles with at least N neighbours (the run-up gauge's N), "
@@ -769,8 +772,9 @@ def _dimension_pairs(studies):
     for kind, dims in by_kind.items():
         for s3 in dims.get(3, []):
             for s2 in dims.get(2, []):
-                pairs += _matches(s2, s3, ACROSS_DIMENSIONS)
-                ext = _richardson(s2.done) if kind == "convergence" and s3.done else None
+                matched = _matches(s2, s3, ACROSS_DIMENSIONS)  # the same physics: the 2-D limit is the 3-D one's
+                pairs += matched
+                ext = _richardson(s2.done) if kind == "convergence" and matched else None
                 if ext and limit is None:
                     limit = ext.value, min(s3.done, key=lambda r: r["spacing_m"])
     return pairs, limit
@@ -826,15 +830,18 @@ def ladders(pairs) -> list[str]:
         groups = [g for g in groups if not any(g is h for h in hit)] + [merged]
     table = []
     for rows in groups:
-        by_dx = {r["spacing_m"]: r for r in rows}
+        by_dx = {}
+        for r in rows:  # two stores that ran the case at one spacing: the first
+            by_dx.setdefault(r["spacing_m"], r)
         if len(by_dx) < 3:
             continue
         dx = sorted(by_dx, reverse=True)
         rd = [by_dx[x]["R_over_D"] for x in dx]
-        ext = richardson.extrapolate(dx, rd)
+        ext = richardson.extrapolate(dx, rd) if None not in rd else None
         finest = by_dx[dx[-1]]
+        change = [_rel(finer, coarser) for coarser, finer in zip(rd, rd[1:])]
         table.append([f"{finest['dim']}-D", finest["label"], " / ".join(f"{finest['depth_m'] / x:.3g}" for x in dx),
-                      " / ".join(f"{v:.4g}" for v in rd), " / ".join(f"{_rel(b, a):+.1f}" for a, b in zip(rd, rd[1:])),
+                      " / ".join(_fmt(v) for v in rd), " / ".join("–" if c is None else f"{c:+.1f}" for c in change),
                       ext.order if ext else None, ext.value if ext else None, 100 * ext.gci_fine if ext else None,
                       finest.get("paper_R_over_D"), " / ".join(by_dx[x]["breaking"] for x in dx)])
     if not table:

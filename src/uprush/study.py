@@ -144,19 +144,56 @@ def load(name_or_path: str | Path) -> tuple[StudySpec, Path | None]:
 EXPERIMENT_KEYS = ("tank.depth", "tank.beach_angle_deg", "wave.height_ratio")
 
 
-def with_settings(spec: StudySpec, settings: list[str]) -> StudySpec:
-    """The study with ``section.key=value`` overrides (TOML values, bare strings allowed) that win over the
-    study's own: added to its [set] and to every per-dimension table (the study's and each case's), which
-    ``plan`` applies last.  A key the study varies (its grid, a case's [set]) is refused.  An override of one
-    of ``EXPERIMENT_KEYS`` (say, the convergence study for another wave height) drops the cases' paper
-    numbers, which were measured for the experiment as the study defines it; numerical and model overrides
-    (spacing, viscosity, walls) keep them."""
+def parse_settings(settings: list[str]) -> dict[str, Any]:
+    """``section.key=value`` items (TOML values, bare strings allowed) as a dict."""
     extra = {}
     for item in settings:
         if "=" not in item:
             raise StudyError([f"--set {item!r}: expected section.key=value, e.g. physics.walls=adami"])
         key, text = item.split("=", 1)
         extra[key.strip()] = case_mod.parse_value(text.strip())
+    return extra
+
+
+def _base(spec: StudySpec, where: Path | None) -> case_mod.Case:
+    """The study's base case (a relative file path taken from ``where``)."""
+    ref = spec.base
+    if where is not None and ref.endswith(".toml") and not Path(ref).is_absolute():
+        ref = str(where / ref)
+    try:
+        return case_mod.load(ref)
+    except case_mod.CaseError as err:
+        raise StudyError([f"base: {p}" for p in err.problems]) from None
+
+
+def experiment_overrides(spec: StudySpec, extra: dict[str, Any], where: Path | None = None) -> dict[str, Any]:
+    """The overrides of ``extra`` that run another experiment than the study's: a key of ``EXPERIMENT_KEYS`` set
+    to another value than the study's own (its [set], else its base case's)."""
+    if not any(key in extra for key in EXPERIMENT_KEYS):
+        return {}
+    base = _base(spec, where).model_dump(mode="json")
+    changed = {}
+    for key in EXPERIMENT_KEYS:
+        if key in extra:
+            section, field_name = key.split(".")
+            own = spec.set.get(key, base[section][field_name])
+            try:
+                same = math.isclose(float(extra[key]), float(own), rel_tol=1e-12)
+            except (TypeError, ValueError):
+                same = False  # not a number: the case's validation names the field and its range
+            if not same:
+                changed[key] = extra[key]
+    return changed
+
+
+def with_settings(spec: StudySpec, settings: list[str], where: Path | None = None) -> StudySpec:
+    """The study with ``section.key=value`` overrides that win over the study's own: added to its [set] and to
+    every per-dimension table (the study's and each case's), which ``plan`` applies last.  A key the study varies
+    (its grid, a case's [set]) is refused.  An override that runs another experiment (``experiment_overrides``:
+    say, the convergence study for another wave height) drops the cases' paper numbers, which were measured for
+    the experiment as the study defines it (numerical and model overrides, such as the spacing, the viscosity or
+    the walls, keep them); the ``bp4`` study, whose report compares with the laboratory's experiment, refuses it."""
+    extra = parse_settings(settings)
     if not extra:
         return spec
     varied = set(spec.grid) | {key for entry in spec.case for key in entry.set}
@@ -165,9 +202,13 @@ def with_settings(spec: StudySpec, settings: list[str]) -> StudySpec:
         raise StudyError([f"--set {key}: the study varies this key from case to case (its cases' labels name the "
                           f"values), so one value for all would run every case alike; pick cases with --only, or "
                           f"write a study file" for key in clash])
-    other_experiment = any(key in EXPERIMENT_KEYS for key in extra)
+    other = experiment_overrides(spec, extra, where)
+    if other and spec.kind == "bp4":
+        raise StudyError([f"--set {key}: the bp4 study is the laboratory's experiment (Synolakis 1987, the 1:19.85 "
+                          f"beach), which its report compares with; for another beach or depth write a study file "
+                          f"of kind 'parameter'" for key in other])
     cases = [entry.model_copy(update={"dim2": {**entry.dim2, **extra}, "dim3": {**entry.dim3, **extra},
-                                      **({"paper": {}} if other_experiment else {})}) for entry in spec.case]
+                                      "paper": {} if other else entry.paper}) for entry in spec.case]
     return spec.model_copy(update={"set": {**spec.set, **extra}, "dim2": {**spec.dim2, **extra},
                                    "dim3": {**spec.dim3, **extra}, "case": cases})
 
@@ -190,7 +231,8 @@ def with_realisations(spec: StudySpec, n: int | None, out: Path, dim: int) -> tu
     return spec.model_copy(update={"realisations": max(run, stored)}), run
 
 
-def _label(settings: dict) -> str:
+def label(settings: dict) -> str:
+    """A short name for ``settings`` (``HD0.2_beta20_D0.4``), as the cases of a grid are labelled."""
     short = {"wave.height_ratio": "HD", "tank.beach_angle_deg": "beta", "tank.depth": "D",
              "particles.spacing": "dx", "physics.viscosity": ""}
     parts = []
@@ -215,13 +257,7 @@ def plan(spec: StudySpec, dim: int = 2, where: Path | None = None) -> Plan:
     resolution cannot carry (``case.check``: e.g. a wave height under one spacing) is
     skipped with the reason, so a study can list the paper's cases and say which it ran.
     """
-    base_ref = spec.base
-    if where is not None and base_ref.endswith(".toml") and not Path(base_ref).is_absolute():
-        base_ref = str(where / base_ref)
-    try:
-        base = case_mod.load(base_ref)
-    except case_mod.CaseError as err:
-        raise StudyError([f"base: {p}" for p in err.problems]) from None
+    base = _base(spec, where)
     common = {**spec.set, "dim": dim, **(spec.dim2 if dim == 2 else spec.dim3)}
     grid_keys = list(spec.grid)
     grid = [dict(zip(grid_keys, values)) for values in itertools.product(*spec.grid.values())] or [{}]
@@ -230,18 +266,18 @@ def plan(spec: StudySpec, dim: int = 2, where: Path | None = None) -> Plan:
     for g in grid:
         for entry in entries:
             varied = {**g, **entry.set}
-            label = entry.label or _label(varied)
+            case_label = entry.label or label(varied)
             settings = {**common, **varied, **(entry.dim2 if dim == 2 else entry.dim3)}
             try:
-                c = _override(base, settings, f"{spec.name}-{label}"[:80])
+                c = _override(base, settings, f"{spec.name}-{case_label}"[:80])
             except case_mod.CaseError as err:
-                problems += [f"case {label}: {p}" for p in err.problems]
+                problems += [f"case {case_label}: {p}" for p in err.problems]
                 continue
             unresolved = case_mod.check(c)
             if unresolved:
-                skipped.append((label, "; ".join(unresolved)))
+                skipped.append((case_label, "; ".join(unresolved)))
             else:
-                planned.append(PlannedCase(label, c, dict(entry.paper)))
+                planned.append(PlannedCase(case_label, c, dict(entry.paper)))
     planned = [q for p in planned for q in realisations(p, spec.realisations)]
     labels = [p.label for p in planned] + [lab for lab, _ in skipped]
     dupes = sorted({lab for lab in labels if labels.count(lab) > 1})
@@ -352,14 +388,25 @@ def case_status(d: Path) -> str:
     return {"completed": "done", "failed": "failed", None: "pending"}.get(st, "running")
 
 
-def check_store(out: Path, spec: StudySpec, dim: int):
-    """Raise ``StudyError`` if ``out`` holds another study (name or dimension), or files that are no study."""
+def _experiment(spec: StudySpec, where: Path | None) -> dict[str, Any]:
+    """The study's values of ``EXPERIMENT_KEYS``: its [set]'s, else its base case's."""
+    base = _base(spec, where).model_dump(mode="json")
+    return {key: spec.set.get(key, base[key.split(".")[0]][key.split(".")[1]]) for key in EXPERIMENT_KEYS}
+
+
+def check_store(out: Path, spec: StudySpec, dim: int, where: Path | None = None):
+    """Raise ``StudyError`` if ``out`` holds another study (name or dimension), the same study for another
+    experiment (``--set`` of ``EXPERIMENT_KEYS``), or files that are no study."""
     out = Path(out)
     if (out / STUDY_FILE).exists():
         old, old_dim = read_study_file(out)
         if old.name != spec.name or old_dim != dim:
             raise StudyError([f"--out {out}: holds the {old_dim}-D study {old.name!r}, not the {dim}-D study "
                               f"{spec.name!r}; choose another directory"])
+        was, now = _experiment(old, None), _experiment(spec, where)
+        if was != now:
+            raise StudyError([f"--out {out}: holds the study {spec.name!r} for {label(was)}, not for {label(now)} "
+                              f"(--set); choose another directory"])
     elif out.exists() and any(out.iterdir()):
         raise StudyError([f"--out {out}: is not empty and holds no uprush study; choose another directory"])
 

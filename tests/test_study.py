@@ -651,8 +651,8 @@ def test_ladder_extrapolates_one_case_at_three_spacings():
     lines = [ln for ln in "\n".join(report.ladders(pairs)).splitlines() if ln.startswith("| 2-D")]
     assert len(lines) == 1
     cells = [c.strip() for c in lines[0].split("|")[1:-1]]
-    assert cells[:5] == ["2-D", "HD0.65", "20 / 40 / 80", "1.49 / 1.498 / 1.499", "+0.5 / +0.1"]
-    order, limit, gci = map(float, cells[5:8])
+    assert cells[:6] == ["2-D", "HD0.65", "paper's", "20 / 40 / 80", "1.49 / 1.498 / 1.499", "+0.5 / +0.1"]
+    order, limit, gci = map(float, cells[6:9])
     assert order == pytest.approx(2.0, rel=1e-3) and limit == pytest.approx(1.5, rel=1e-3)
     assert gci == pytest.approx(100 * 1.25 * (0.0025 - 0.000625) / (1.5 - 0.000625) / 3, rel=1e-3)
     assert report.ladders(pairs[3:]) == []

@@ -819,9 +819,10 @@ def resolution(pairs) -> list[str]:
 
 def ladders(pairs) -> list[str]:
     """One case at three or more spacings: the rows that ``pairs`` (``_spacing_pairs``) link, grouped so that a
-    group holds one physics (a pair agrees in everything but the spacing), R/D at each spacing, coarsest first, and
-    the Richardson extrapolation of the three finest (``richardson``: apparent order, R/D(dx -> 0), the finest
-    level's grid convergence index).  Markdown lines (none without such a case)."""
+    group holds one physics (a pair agrees in everything but the spacing), R/D of the paper's gauge and of the body
+    of water at each spacing, coarsest first, and the Richardson extrapolation of the three finest (``richardson``:
+    apparent order, R/D(dx -> 0), the finest level's grid convergence index).  Markdown lines (none without such a
+    case)."""
     groups: list[list] = []
     for a, b in pairs:  # the groups that hold a or b become one, with both
         hit = [g for g in groups if any(r is a or r is b for r in g)]
@@ -836,21 +837,26 @@ def ladders(pairs) -> list[str]:
         if len(by_dx) < 3:
             continue
         dx = sorted(by_dx, reverse=True)
-        rd = [by_dx[x]["R_over_D"] for x in dx]
-        ext = richardson.extrapolate(dx, rd) if None not in rd else None
         finest = by_dx[dx[-1]]
-        change = [_rel(finer, coarser) for coarser, finer in zip(rd, rd[1:])]
-        table.append([f"{finest['dim']}-D", finest["label"], " / ".join(f"{finest['depth_m'] / x:.3g}" for x in dx),
-                      " / ".join(_fmt(v) for v in rd), " / ".join("–" if c is None else f"{c:+.1f}" for c in change),
-                      ext.order if ext else None, ext.value if ext else None, 100 * ext.gci_fine if ext else None,
-                      finest.get("paper_R_over_D"), " / ".join(by_dx[x]["breaking"] for x in dx)])
+        for key, gauge in (("R_over_D", "paper's"), ("R_over_D_body", "body of water")):
+            rd = [by_dx[x].get(key) for x in dx]
+            if None in rd:
+                continue
+            ext = richardson.extrapolate(dx, rd)
+            change = [_rel(finer, coarser) for coarser, finer in zip(rd, rd[1:])]
+            table.append([f"{finest['dim']}-D", finest["label"], gauge,
+                          " / ".join(f"{finest['depth_m'] / x:.3g}" for x in dx), " / ".join(_fmt(v) for v in rd),
+                          " / ".join("–" if c is None else f"{c:+.1f}" for c in change),
+                          ext.order if ext else None, ext.value if ext else None,
+                          100 * ext.gci_fine if ext else None, finest.get("paper_R_over_D"),
+                          " / ".join(by_dx[x]["breaking"] for x in dx)])
     if not table:
         return []
-    return ["## Resolution: one case at three or more spacings", "",
-            "Each case finished at three or more spacings Δ with the same physics otherwise, coarsest first, and the "
-            "Richardson extrapolation of the three finest (Celik et al. 2008; none where the results oscillate or "
-            "fit no order in [0.1, 10]).", "",
-            _md_table(["dim", "case", "D/Δ", "R/D", "change per refinement %", "order p", "R/D (Δ → 0)",
+    return ["", "## Resolution: one case at three or more spacings", "",
+            "Each case finished at three or more spacings Δ with the same physics otherwise, coarsest first, by the "
+            "paper's run-up gauge and by the body of water's (README, Physics: Run-up), and the Richardson extrapolation of the "
+            "three finest (Celik et al. 2008; none where the results oscillate or fit no order in [0.1, 10]).", "",
+            _md_table(["dim", "case", "gauge", "D/Δ", "R/D", "change per refinement %", "order p", "R/D (Δ → 0)",
                        "GCI finest %", "paper R/D", "breaking"], sorted(table, key=lambda t: (t[0], t[1])))]
 
 

@@ -854,8 +854,8 @@ def ladders(pairs) -> list[str]:
         return []
     return ["", "## Resolution: one case at three or more spacings", "",
             "Each case finished at three or more spacings Δ with the same physics otherwise, coarsest first, by the "
-            "paper's run-up gauge and by the body of water's (README, Physics: Run-up), and the Richardson extrapolation of the "
-            "three finest (Celik et al. 2008; none where the results oscillate or fit no order in [0.1, 10]).", "",
+            "paper's run-up gauge and by the body of water's (README, Physics: Run-up), and the Richardson "
+            "extrapolation of the three finest (Celik et al. 2008; none where the results oscillate or fit no order in [0.1, 10]).", "",
             _md_table(["dim", "case", "gauge", "D/Δ", "R/D", "change per refinement %", "order p", "R/D (Δ → 0)",
                        "GCI finest %", "paper R/D", "breaking"], sorted(table, key=lambda t: (t[0], t[1])))]
 

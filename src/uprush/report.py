@@ -569,16 +569,23 @@ def _fig5(s, out) -> str | None:
         return FIG5_T_STAR[0] + (t - t_toe) * scale
 
     fig, axes = plt.subplots(5, 2, figsize=(8, 9), sharex=True, sharey=True)
+    gap = c.output.snapshot_interval * scale  # a snapshot further than one interval from a t* is not of it
+    sc, missing = None, []
     for ax, ts in zip(axes.T.ravel(), FIG5_T_STAR):
         t, f = min(entries, key=lambda e: abs(t_star(e[0]) - ts))
+        ax.set_aspect("equal")
+        if abs(t_star(t) - ts) > gap:
+            missing.append(ts)
+            ax.set_title(f"paper {ts}: no snapshot", fontsize=8)
+            continue
         mesh = meshio.read(d / f)
         p = mesh.points
         sc = ax.scatter(p[:, 0], p[:, 2], c=mesh.point_data["speed"], s=1, cmap="jet", vmin=0, vmax=3)
         ax.set_title(f"t* = {t_star(t):.2f} (paper {ts})", fontsize=8)
-        ax.set_aspect("equal")
     x_r = summ.get("x_runup_m") or tank["x_shore"]
     axes[0, 0].set_xlim(tank["x_toe"] - 1.0, x_r + 0.3)
-    fig.colorbar(sc, ax=axes, shrink=0.5, label="speed (m/s)")
+    if sc is not None:
+        fig.colorbar(sc, ax=axes, shrink=0.5, label="speed (m/s)")
     fig.suptitle(f"Fig. 5: {r['label']} ({s.tag}), run-up (left) and washback (right); t* = t sqrt(g/H), "
                  f"crest at the toe at t* = {FIG5_T_STAR[0]}", fontsize=9)
     name = f"fig5_breaking_{s.slug}.png"
@@ -595,8 +602,10 @@ def _fig5(s, out) -> str | None:
             f"t* = {t_star(one['t_runup_s']):.1f}; the paper's wave breaks during run-up. The paper does not give its "
             f"tank's length, so t* = t √(g/H) is counted from the crest's arrival at the beach toe, placed at the "
             f"paper's first frame ({FIG5_T_STAR[0]}, 'as the wave is reaching the inclined beach'). Snapshots every "
-            f"{s.case_of(r).case.output.snapshot_interval:g} s, the nearest to each of the paper's t*:\n\n"
-            f"![fig5]({name})")
+            f"{s.case_of(r).case.output.snapshot_interval:g} s, the nearest to each of the paper's t*"
+            + (f"; none near t* = {', '.join(f'{ts:g}' for ts in missing)} (the run's snapshots end at "
+               f"t* = {t_star(entries[-1][0]):.2f}), whose panels are left empty" if missing else "")
+            + f":\n\n![fig5]({name})")
 
 
 # -- viscosity ---------------------------------------------------------------

@@ -166,19 +166,23 @@ def _base(spec: StudySpec, where: Path | None) -> case_mod.Case:
         raise StudyError([f"base: {p}" for p in err.problems]) from None
 
 
+def _experiment(spec: StudySpec, where: Path | None) -> dict[str, Any]:
+    """The study's values of ``EXPERIMENT_KEYS``: its [set]'s, else its base case's."""
+    base = _base(spec, where).model_dump(mode="json")
+    return {key: spec.set.get(key, base[key.split(".")[0]][key.split(".")[1]]) for key in EXPERIMENT_KEYS}
+
+
 def experiment_overrides(spec: StudySpec, extra: dict[str, Any], where: Path | None = None) -> dict[str, Any]:
     """The overrides of ``extra`` that run another experiment than the study's: a key of ``EXPERIMENT_KEYS`` set
-    to another value than the study's own (its [set], else its base case's)."""
+    to another value than the study's own (``_experiment``)."""
     if not any(key in extra for key in EXPERIMENT_KEYS):
         return {}
-    base = _base(spec, where).model_dump(mode="json")
+    own = _experiment(spec, where)
     changed = {}
     for key in EXPERIMENT_KEYS:
         if key in extra:
-            section, field_name = key.split(".")
-            own = spec.set.get(key, base[section][field_name])
             try:
-                same = math.isclose(float(extra[key]), float(own), rel_tol=1e-12)
+                same = math.isclose(float(extra[key]), float(own[key]), rel_tol=1e-12)
             except (TypeError, ValueError):
                 same = False  # not a number: the case's validation names the field and its range
             if not same:
@@ -386,12 +390,6 @@ def case_status(d: Path) -> str:
         return "failed"
     st = rundir.status(d)
     return {"completed": "done", "failed": "failed", None: "pending"}.get(st, "running")
-
-
-def _experiment(spec: StudySpec, where: Path | None) -> dict[str, Any]:
-    """The study's values of ``EXPERIMENT_KEYS``: its [set]'s, else its base case's."""
-    base = _base(spec, where).model_dump(mode="json")
-    return {key: spec.set.get(key, base[key.split(".")[0]][key.split(".")[1]]) for key in EXPERIMENT_KEYS}
 
 
 def check_store(out: Path, spec: StudySpec, dim: int, where: Path | None = None):

@@ -32,7 +32,7 @@ from .kernels import wendland_w
 from .neighbours import offset
 
 
-@nb.njit(parallel=True, fastmath=True, cache=True)
+@nb.njit(parallel=True, fastmath=P.FASTMATH, cache=True)
 def shepard_density(pos, rho, first, end, idx, prm, hydrostatic, out):
     """Fill ``out`` with the Shepard-filtered density of every fluid particle (equal masses cancel);
     ``hydrostatic`` = 1 filters the density less its hydrostatic part, 0 the density itself."""

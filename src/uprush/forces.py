@@ -71,7 +71,7 @@ def build_rates(model: str, diffusion: str | None, walls: str = "monaghan-kajtar
     wall_diff = diff if walls == "adami" else density_diffusion.none  # MK walls carry no density
     wall_force, wall_continuity = WALLS[walls]
 
-    @nb.njit(parallel=True, fastmath=True)
+    @nb.njit(parallel=True, fastmath=P.FASTMATH)
     def rates(pos, vel, rho, pr, tau, nhalf, nend, nidx, wpos, wvel, wpr, wrho, wfirst, wend, widx, prm, buf, drho, acc, nnb):
         h = prm[P.H]
         grad_alpha = prm[P.GRAD_ALPHA]  # alpha / f: the lattice-normalised kernel gradient (kernels.lattice_gradient)

@@ -40,7 +40,7 @@ from .forces import build_rates
 from .kernels import wendland_alpha
 from .neighbours import CellGrid, bin_particles, half_start, max_norm, neighbour_list
 from .tank import build_tank
-from .velocity_gradient import velocity_gradient
+from .velocity_gradient import build_velocity_gradient
 from .viscosity import sps_stress
 from .wavemaker import paddle
 
@@ -87,6 +87,7 @@ class Model:
             ph.viscosity, ph.diffusion_form if ph.density_diffusion else None, ph.walls, ph.wall_friction > 0
         )
         self.sps = ph.viscosity == "sps"
+        self._velocity_gradient = build_velocity_gradient(self.dim)
         self.filter_every = 0 if ph.density_filter == "none" else ph.filter_interval
         self.filter_hydrostatic = 1.0 if ph.density_filter == "shepard-dynamic" else 0.0
 
@@ -257,7 +258,7 @@ class Model:
         if pos is None and 2.0 * max_norm(self.pos, self.pos_built) > self.skin:
             self._rebuild()
         rho = self.rho if rho is None else rho
-        velocity_gradient(
+        self._velocity_gradient(
             self.pos if pos is None else pos, self.vel if vel is None else vel, self.mass / rho,
             *self.nlist.rows, self.prm, self.grad,
         )

@@ -110,11 +110,12 @@ def _clamp(i, n):
 
 
 @nb.njit(inline="always", cache=True)
-def offset(x, y, z, pos, j):
+def offset(x, y, z, pos, j, plane=False):
     """(x, y, z) - pos[j] and its squared length: the pair geometry every loop over a list starts with
-    (with velocities for (x, y, z) and ``pos``, the relative velocity)."""
+    (with velocities for (x, y, z) and ``pos``, the relative velocity).  ``plane``, a compile-time constant of
+    the loop's factory: a 2-D run in the x-z plane, where the y offset is zero and its terms fold away."""
     dx = x - pos[j, 0]
-    dy = y - pos[j, 1]
+    dy = 0.0 if plane else y - pos[j, 1]
     dz = z - pos[j, 2]
     return dx, dy, dz, dx * dx + dy * dy + dz * dz
 

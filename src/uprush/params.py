@@ -18,3 +18,9 @@ def pack(**values) -> np.ndarray:
     for name, value in values.items():
         prm[globals()[name.upper()]] = value
     return prm
+
+
+#: the floating-point licence of every hot loop (numba ``fastmath``): LLVM's fast flags but ``reassoc``.  Licensed to
+#: reassociate, LLVM compiles the pair loops 1.1-3x slower on this machine's Xeon (interleaved in one process, 2026-12-23:
+#: the 3-D rate loop 0.89x, the velocity gradient 0.47x of the time without it; in 2-D 0.83x and 0.33x)
+FASTMATH = {"nnan", "ninf", "nsz", "arcp", "contract", "afn"}

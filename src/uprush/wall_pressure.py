@@ -32,7 +32,7 @@ from .kernels import wendland_w
 from .neighbours import offset
 
 
-@nb.njit(parallel=True, fastmath=True, cache=True)
+@nb.njit(parallel=True, fastmath=P.FASTMATH, cache=True)
 def extrapolate(wpos, wacc, pos, rho, p, first, end, idx, prm, prw, wrho):
     """p_w / rho_w^2 and rho_w of every wall particle into ``prw`` and ``wrho`` (Adami Eq. 27, clamped at p_w >= 0).
 

@@ -7,18 +7,32 @@ import pytest
 
 
 
-def sorted_pairs(pos, dim: int, h: float):
-    """The particles sorted by cell and the upper half of their Verlet list (radius 2.3 h), as the rate loop takes
-    them: (pos, (half, end, idx)) with ``idx[half[i]:end[i]]`` the neighbours j > i of particle i."""
-    from uprush.neighbours import CellGrid, bin_particles, half_start, neighbour_list
+def lattice(dim: int, n: int, dx: float):
+    """The square (cubic) lattice of n^dim particles of spacing dx from the origin; in 2-D the x-z plane (y = 0)."""
+    k = np.arange(n) * dx
+    axes = [k, [0.0], k] if dim == 2 else [k, k, k]
+    return np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
+
+
+def sorted_list(pos, dim: int, h: float):
+    """The permutation that sorts the particles by cell, and the full Verlet list (radius 2.3 h) of the sorted
+    particles: (order, list), the model's cells and radius."""
+    from uprush.neighbours import CellGrid, bin_particles, neighbour_list
 
     grid = CellGrid.covering(pos.min(axis=0), pos.max(axis=0), 1.15 * h, dim)
     _, order, start = bin_particles(pos, grid)
-    pos = pos[order]
-    lst = neighbour_list(pos, pos, start, grid, 2.3 * h, True)
+    return order, neighbour_list(pos[order], pos[order], start, grid, 2.3 * h, True)
+
+
+def sorted_pairs(pos, dim: int, h: float):
+    """The particles sorted by cell and the upper half of their Verlet list (radius 2.3 h), as the rate loop takes
+    them: (pos, (half, end, idx)) with ``idx[half[i]:end[i]]`` the neighbours j > i of particle i."""
+    from uprush.neighbours import half_start
+
+    order, lst = sorted_list(pos, dim, h)
     half = np.empty(len(pos), dtype=np.int64)
     half_start(*lst.rows, half)
-    return pos, (half, lst.end, lst.idx)
+    return pos[order], (half, lst.end, lst.idx)
 
 
 def solitary_wave_energy(rho0: float, g: float, H: float, D: float) -> float:

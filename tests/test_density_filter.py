@@ -3,6 +3,8 @@
 import numpy as np
 import pytest
 
+from conftest import lattice
+
 from uprush import params as P
 from uprush.density_filter import shepard_density
 from uprush.eos import tait_b
@@ -12,9 +14,7 @@ from uprush.neighbours import CellGrid, bin_particles, neighbour_list
 
 def _block(dim, n=12, dx=0.02):
     """A lattice block of n^dim particles (a free surface on every side), sorted by cell, and its lists."""
-    k = np.arange(n) * dx
-    axes = [k, [0.0], k] if dim == 2 else [k, k, k]
-    pos = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
+    pos = lattice(dim, n, dx)
     h = 1.3 * dx
     grid = CellGrid.covering(pos.min(axis=0), pos.max(axis=0), h, dim)
     _, order, start = bin_particles(pos, grid)

@@ -4,7 +4,7 @@ loop's pressure term gives -grad(p)/rho exactly for a linear pressure, where the
 import numpy as np
 import pytest
 
-from conftest import sorted_pairs
+from conftest import lattice, sorted_pairs
 
 from uprush import case
 from uprush import params as P
@@ -19,10 +19,7 @@ def _pressure_acceleration(dim: int, grad_alpha_over_alpha: float) -> float:
     """a_z of the particle at the centre of a lattice (still, density rho0, p = 1e4 Pa + G z), laminar viscosity
     with nu = 0, no gravity and no walls."""
     h = 1.3 * DX
-    n = 11
-    axes = [np.arange(n) * DX, [0.0] if dim == 2 else np.arange(n) * DX, np.arange(n) * DX]
-    pos = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
-    pos, upper = sorted_pairs(pos, dim, h)
+    pos, upper = sorted_pairs(lattice(dim, 11, DX), dim, h)
     m = len(pos)
     alpha = wendland_alpha(dim, h)
     prm = P.pack(h=h, alpha=alpha, grad_alpha=alpha * grad_alpha_over_alpha, mass=RHO0 * DX**dim, rho0=RHO0)

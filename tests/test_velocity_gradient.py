@@ -5,9 +5,10 @@ terms folded away) gives what the general build gives."""
 import numpy as np
 import pytest
 
+from conftest import lattice, sorted_list
+
 from uprush import params as P
 from uprush.kernels import lattice_gradient, wendland_alpha
-from uprush.neighbours import CellGrid, bin_particles, neighbour_list
 from uprush.velocity_gradient import build_velocity_gradient, vorticity_magnitude
 
 DX, RHO0, H_FACTOR = 0.02, 1000.0, 1.3
@@ -16,20 +17,13 @@ DX, RHO0, H_FACTOR = 0.02, 1000.0, 1.3
 def _gradient(pos, vel, dim: int, build_dim: int):
     """grad[i, a, b] = d u_a / d x_b of every particle, the kernel gradient normalised on the lattice."""
     h = H_FACTOR * DX
-    grid = CellGrid.covering(pos.min(axis=0), pos.max(axis=0), 1.15 * h, dim)
-    _, order, start = bin_particles(pos, grid)
+    order, lst = sorted_list(pos, dim, h)
     pos, vel = pos[order], vel[order]
-    lst = neighbour_list(pos, pos, start, grid, 2.3 * h, True)
     alpha = wendland_alpha(dim, h)
     prm = P.pack(h=h, alpha=alpha, grad_alpha=alpha / lattice_gradient(dim, H_FACTOR), mass=RHO0 * DX**dim, rho0=RHO0)
     grad = np.zeros((len(pos), 3, 3))
     build_velocity_gradient(build_dim)(pos, vel, np.full(len(pos), DX**dim), *lst.rows, prm, grad)
     return pos, grad
-
-
-def _lattice(dim: int, n: int = 11):
-    axes = [np.arange(n) * DX, [0.0] if dim == 2 else np.arange(n) * DX, np.arange(n) * DX]
-    return np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
 
 
 @pytest.mark.parametrize("dim", [2, 3])
@@ -39,7 +33,7 @@ def test_linear_field_is_exact_on_the_lattice(dim):
     A = rng.normal(0.0, 2.0, (3, 3))
     if dim == 2:
         A[1, :] = A[:, 1] = 0.0
-    pos = _lattice(dim)
+    pos = lattice(dim, 11, DX)
     pos, grad = _gradient(pos, pos @ A.T, dim, dim)
     centre = np.argmin(((pos - pos.mean(axis=0)) ** 2).sum(axis=1))
     np.testing.assert_allclose(grad[centre], A, rtol=0.0, atol=1e-9 * np.abs(A).max())
@@ -49,7 +43,7 @@ def test_linear_field_is_exact_on_the_lattice(dim):
 def test_vorticity_of_a_rigid_rotation_is_twice_its_angular_speed(dim):
     """u = Omega e_y x r (about the y axis, in the x-z plane): |curl u| = 2 Omega (1e-9 relative)."""
     omega = 1.7
-    pos = _lattice(dim)
+    pos = lattice(dim, 11, DX)
     vel = np.zeros_like(pos)
     vel[:, 0] = omega * pos[:, 2]
     vel[:, 2] = -omega * pos[:, 0]
@@ -61,7 +55,7 @@ def test_vorticity_of_a_rigid_rotation_is_twice_its_angular_speed(dim):
 def test_plane_build_equals_the_general_build():
     """On jittered 2-D particles with random velocities the 2-D build's gradient is the general build's (1e-12)."""
     rng = np.random.default_rng(5)
-    pos = _lattice(2, 15) + rng.uniform(-0.2, 0.2, (225, 3)) * DX * np.array([1.0, 0.0, 1.0])
+    pos = lattice(2, 15, DX) + rng.uniform(-0.2, 0.2, (225, 3)) * DX * np.array([1.0, 0.0, 1.0])
     vel = rng.normal(0.0, 0.5, pos.shape) * np.array([1.0, 0.0, 1.0])
     _, plane = _gradient(pos, vel, 2, 2)
     _, general = _gradient(pos, vel, 2, 3)

@@ -155,6 +155,27 @@ def test_forecast_times_the_pending_cases_by_the_finished_ones(four, on_cluster,
     assert f"forecast: {h(c)} on {min(2, os.cpu_count() or 1)} worker(s) ({h(c)} of case time, timed by the 1 " in log
 
 
+def test_a_skipped_case_states_the_spacing_that_resolves_it_and_its_cost():
+    """Table 2's 1:19.85 cases (H = 6 mm) are skipped at the study's spacing; ``study.resolving`` gives the
+    largest spacing whose physics ``case.check`` accepts, one spacing per wave height (Δ = H): 1 % coarser is
+    refused.  The cost is that tank's size, and with a rate (particle-steps per wall second) its size over it."""
+    from uprush import case as case_mod
+    from uprush import forecast
+
+    spec, where = study.load("parameter")
+    c = study.plan(spec, 2, where).unresolved["HD0.019_beta2.884_D0.31"]
+    assert case_mod.check(c)
+    fine = study.resolving(c)
+    H = c.wave.height_ratio * c.tank.depth
+    assert fine.particles.spacing == pytest.approx(H, rel=1e-12) and not case_mod.check(fine)
+    assert case_mod.check(study._override(fine, {"particles.spacing": 1.01 * H}, c.name))
+    particles, steps = study.estimated_size(fine)
+    text = forecast.cost_of_resolving(c, (particles * steps / 7200.0, 3))
+    assert "particles.spacing = 0.00589 m (D/Δ = 52.6, 2.63x finer)" in text
+    assert text.endswith(", 2.0 h on one worker at the median rate of the 3 finished case(s)")
+    assert "on one worker" not in forecast.cost_of_resolving(c)
+
+
 def test_forecast_schedule_threads_and_interrupted_cases(four, tmp_path):
     """The schedule hands durations out in the order given, each to the worker that frees first; the rate leaves
     out cases run with another thread count; an interrupted case needs what its checkpoint leaves."""

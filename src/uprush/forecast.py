@@ -48,6 +48,29 @@ def _hours(s) -> str:
     return f"{s / 3600:.1f} h" if s >= 5400 else f"{s / 60:.0f} min" if s >= 90 else f"{s:.0f} s"
 
 
+def _round(x: float) -> str:
+    """x to two significant digits, its thousands apart: 79 000."""
+    return f"{float(f'{x:.2g}'):,.0f}".replace(",", " ")
+
+
+def cost_of_resolving(c: case_mod.Case, calibration: tuple[float, int] | None = None) -> str:
+    """What a case skipped as unresolved would take at the spacing that resolves it (``study.resolving``): its
+    size, and with a ``calibration`` (``rate``) its wall time on one worker at that rate, a particle-step of the
+    large tank taken to cost what one of the finished cases did."""
+    fine = study_mod.resolving(c)
+    if fine is None:
+        return "no spacing resolves it"
+    dx, D = fine.particles.spacing, fine.tank.depth
+    particles, steps = study_mod.estimated_size(fine)
+    text = (f"resolving it takes particles.spacing = {dx:.3g} m (D/Δ = {D / dx:.3g}, "
+            f"{c.particles.spacing / dx:.3g}x finer): about {_round(particles)} fluid particles x {_round(steps)} steps = {particles * steps / 1e9:.3g} G "
+            "particle-steps")
+    if calibration:
+        text += (f", {_hours(particles * steps / calibration[0])} on one worker at the median rate of the "
+                 f"{calibration[1]} finished case(s)")
+    return text
+
+
 def _left(out: Path, p: study_mod.PlannedCase, status: str) -> float:
     """The fraction of a case still to run: 1, or what its checkpoint leaves of an interrupted one."""
     if status != "running":
@@ -65,7 +88,7 @@ class Forecast:
                  timed_by: frozenset[str] = frozenset()):
         self.out = Path(out)
         self.chosen = chosen
-        self.skipped = plan.skipped
+        self.skipped, self.unresolved = plan.skipped, plan.unresolved
         self.rows = {p.key: study_mod.row(p, study_mod.case_dir(self.out, p)) for p in plan.cases}
         pairs = [(self.rows[p.key], p.case) for p in plan.cases]
         # the cases a running study has finished time the machine as it runs now (its speed drifts): they alone, if any
@@ -100,7 +123,8 @@ class Forecast:
                 wall = _hours(s) + (" left" if r["status"] == "running" and s is not None else "")
             out.append(f"  {r['status']:8s} {p.label:28s} Δ = {p.case.particles.spacing:<7g} {particles:9.3g} fluid  "
                        f"{steps:8.3g} steps  {particles * steps / 1e9:8.3g} G particle-steps  {wall}")
-        out += [f"  skipped  {label:28s} {why}" for label, why in self.skipped]  # as ``sweep.status_lines``
+        out += [f"  skipped  {label:28s} {why}; {cost_of_resolving(self.unresolved[label], self.calibration)}"
+                for label, why in self.skipped]  # as ``sweep.status_lines``, with the cost
         if not self.calibration:
             return out + [f"  no finished case in {self.out} (with this thread count) to time a particle-step on "
                           "this machine by: run one small case first (--only LABEL), then ask again"]

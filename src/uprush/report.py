@@ -36,7 +36,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from . import __version__, ensemble, output, richardson, validation  # noqa: E402
+from . import __version__, ensemble, forecast, output, richardson, validation  # noqa: E402
 from . import case as case_mod  # noqa: E402
 from . import study as study_mod  # noqa: E402
 from .breaking import grilli_limit, grilli_type, runup_breaking_limit, slope_parameter, washback_limit  # noqa: E402
@@ -326,8 +326,11 @@ def parameter(s: _Study, out: Path, vfolder) -> str:
                               r["R_over_D"], r["R_over_D_body"], runup_law(r["H_over_D"], r["beta_deg"]),
                               r["breaking"]] for r in sorted(extra, key=lambda r: (r["beta_deg"], r["H_over_D"]))]))
     if s.plan.skipped:
-        md += ["", "Skipped (not resolvable at this spacing):", ""]
-        md += [f"* `{label}`: {why}" for label, why in s.plan.skipped]
+        timed = forecast.rate([(r, s.case_of(r).case) for r in s.runs if r["status"] == "done"])
+        md += ["", "Skipped (not resolvable at this spacing; the cost of resolving each is estimated as `uprush study "
+               "--forecast` does, timed by this study's finished runs):", ""]
+        md += [f"* `{label}`: {why}; {forecast.cost_of_resolving(s.plan.unresolved[label], timed)}"
+               for label, why in s.plan.skipped]
     md += ["", _breaking_section(s)]
     if s.done:
         md += ["", f"![fig3]({_fig3(s, out)})", "", f"![fig4]({_fig4(s, out, md)})", "",

@@ -252,6 +252,7 @@ class Plan:
 
     cases: list[PlannedCase]
     skipped: list[tuple[str, str]]
+    unresolved: dict[str, case_mod.Case] = field(default_factory=dict)  # the skipped cases, by label
 
 
 def plan(spec: StudySpec, dim: int = 2, where: Path | None = None) -> Plan:
@@ -266,7 +267,7 @@ def plan(spec: StudySpec, dim: int = 2, where: Path | None = None) -> Plan:
     grid_keys = list(spec.grid)
     grid = [dict(zip(grid_keys, values)) for values in itertools.product(*spec.grid.values())] or [{}]
     entries = spec.case or [StudyCase()]
-    planned, skipped, problems = [], [], []
+    planned, skipped, problems, refused = [], [], [], {}
     for g in grid:
         for entry in entries:
             varied = {**g, **entry.set}
@@ -280,6 +281,7 @@ def plan(spec: StudySpec, dim: int = 2, where: Path | None = None) -> Plan:
             unresolved = case_mod.check(c)
             if unresolved:
                 skipped.append((case_label, "; ".join(unresolved)))
+                refused[case_label] = c
             else:
                 planned.append(PlannedCase(case_label, c, dict(entry.paper)))
     planned = [q for p in planned for q in realisations(p, spec.realisations)]
@@ -289,7 +291,7 @@ def plan(spec: StudySpec, dim: int = 2, where: Path | None = None) -> Plan:
         problems.append(f"cases with the same label: {', '.join(dupes)} (give them distinct labels)")
     if problems:
         raise StudyError(problems)
-    return Plan(planned, skipped)
+    return Plan(planned, skipped, refused)
 
 
 def realisations(p: PlannedCase, n: int) -> list[PlannedCase]:
@@ -370,6 +372,16 @@ def estimated_size(c: case_mod.Case) -> tuple[float, float]:
     area = D * r.l1 + 0.5 * D * D / math.tan(math.radians(c.tank.beach_angle_deg))
     particles = area / dx**2 if c.dim == 2 else area * c.tank.width / dx**3
     return particles, r.end_time * (r.c0 + r.u_ref) / (c.time.cfl * r.h)
+
+
+def resolving(c: case_mod.Case) -> case_mod.Case | None:
+    """The case at the largest particle spacing whose physics ``case.check`` accepts: one spacing per wave
+    height, four per depth (and in 3-D per width); None if that is not enough.  What a skipped case would take
+    (``forecast.cost_of_resolving``)."""
+    D = c.tank.depth
+    dx = min([c.particles.spacing, c.wave.height_ratio * D, D / 4] + ([c.tank.width / 4] if c.dim == 3 else []))
+    fine = _override(c, {"particles.spacing": dx}, c.name)
+    return None if case_mod.check(fine) else fine
 
 
 def estimated_cost(c: case_mod.Case) -> float:

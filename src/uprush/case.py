@@ -37,7 +37,9 @@ class TankSpec(_Section):
     beach_angle_deg: float = Field(20.0, ge=1.0, le=60.0, description="beach slope beta (degrees)")
     width: float = Field(0.4, gt=0.0, le=100.0, description="tank width W (m), 3-D only")
     l1: Optional[float] = Field(None, gt=0.0, le=1000.0, description="constant-depth length (m); default S + L/2")
-    height: Optional[float] = Field(None, gt=0.0, description="tank height (m); default D + 1.5 R_law + 4 dx")
+    height: Optional[float] = Field(
+        None, gt=0.0, description="tank height (m); default D + 1.5 R + 4 dx, R the expected run-up (tank.expected_runup)"
+    )
     beach_layer: Literal["lattice", "fitted"] = Field(
         "lattice", description="water over the beach: the lattice cut dx/2 from it, or cut dx from it with a row "
         "of particles dx/2 off it (tank.build_tank)",

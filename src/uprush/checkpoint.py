@@ -1,7 +1,8 @@
 """Checkpoints: the whole state of a run in one HDF5 file, written atomically.
 
 ``checkpoint.h5`` holds the model state (``Model.state``: particles, the rates of
-the last evaluation and the cell tables), the simulation's workflow state
+the last evaluation and the positions at the last list build, from which the cell tables and
+Verlet lists are rebuilt), the simulation's workflow state
 (``Simulation.state``: run-up gauge, maxima, breaking, sample times, time series,
 snapshot index) and the case as TOML.  Every array is stored bit for bit, so a run
 resumed from a checkpoint takes exactly the steps the uninterrupted run takes

@@ -16,8 +16,9 @@ Rules for the sizes not given by the case:
   the solitary wave's rear tail, half the effective wave length
   L = 2 arccosh(sqrt(20)) / k behind the crest (where eta = H/20), has left the
   paddle by the time the crest reaches the toe, so the whole wave has formed.
-* z_top = D + 1.5 R + 4 dx, with R from the run-up law (Eq. 18) for non-breaking
-  waves (``expected_runup``), so the run-up cannot overtop the beach.
+* z_top = D + 1.5 R + 4 dx, with R the expected run-up (``expected_runup``: the
+  run-up law, Eq. 18, or for waves breaking during run-up the smaller of it and
+  Eq. 22), so the run-up cannot overtop the beach.
 
 Fluid particles sit on a lattice of spacing dx across and, in the vertical, the
 layers of a settled Tait column (``hydrostatic_column``), half a spacing from every

@@ -33,7 +33,8 @@ validate: setup      ## the slow tests, the 2-D versions of the four studies and
 
 # the 3-D runs of the example report but Table 1's Delta = 0.02 m level (1.7 h more: add --only dx0.02): Table 1's two
 # coarsest levels, Table 2's H/D 0.2, 0.3 and the breakers 0.65 (Fig. 5) and 0.7 (beta 20, Delta 0.03 m), one case at a
-# time on every core (2 h 39 min of runs on 2 cores: 1197 + 2538 s in 0.5.10, 1157 + 1194 + 1683 + 1746 s in 0.5.8-0.5.11);
+# time on every core (0.5.22 on 2 cores: 1014 + 2558 s, then 1378 + 1366 + 926 s for H/D 0.7, 0.65, 0.3, 2 h 3 min from
+# the clone with set-up, stopped before H/D 0.2, which took 837 s in 0.5.19: about 2 h 20 min in all);
 # `uprush study ... --forecast` with the same options says how long on this machine; the report then covers 2-D and 3-D
 validate-3d: setup   ## 3-D Table 1 (dx 0.03, 0.025 m), H/D 0.2, 0.3, 0.65 and 0.7 on 20 deg into runs/validate, then the report
 	-$(BIN)/uprush study convergence --dim 3 --only dx0.03 --only dx0.025 --out runs/validate/convergence-3d \

@@ -37,6 +37,29 @@ def test_a_jet_over_air_is_found_where_it_is():
     assert det.regime(t_runup=2.0) == "runup" and det.regime(t_runup=0.5) == "washback"
 
 
+def test_a_lattice_gap_at_the_side_wall_is_not_air():
+    """3-D, W = 6.5 column widths (0.39 m at dx = 0.03 m): strips narrower than 2 dx are not made at the side wall.
+    A flat layer, its last line of particles across (y = W - dx/2) missing three cells under its top two (a lattice
+    gap, the water beside it intact) is no overturning; before 0.5.22 the 1-particle-wide last strip read it as a jet
+    over air (the 3-D H/D 0.7 run on 20 deg, classed runup at 4.76 s by two particles at the side wall). A jet over
+    air across the whole width is still found."""
+    dx, W = 0.03, 0.39
+    x, y, z = np.meshgrid(np.arange(0.0, 1.0, dx) + dx / 2, np.arange(0.0, W - 1e-9, dx) + dx / 2,
+                          np.arange(0.0, 0.3, dx) + dx / 2, indexing="ij")
+    pos = np.column_stack([x.ravel(), y.ravel(), z.ravel()])
+    top = pos[:, 2].max()
+    gap = (pos[:, 1] > W - dx) & (np.abs(pos[:, 0] - 0.5) < 2 * dx) & (pos[:, 2] < top - 1.5 * dx) & (pos[:, 2] > top - 5 * dx)
+    layer = pos[~gap]
+    det = breaking.BreakingDetector(dx, 0.0, 1.0, W, 1.0)
+    det.update(1.0, layer, np.full(len(layer), 20))
+    assert det.t_break is None
+    air = (np.abs(pos[:, 0] - 0.5) < 2 * dx) & (pos[:, 2] < top - 1.5 * dx) & (pos[:, 2] > top - 5 * dx)
+    jet = pos[~air]
+    det = breaking.BreakingDetector(dx, 0.0, 1.0, W, 1.0)
+    det.update(1.0, jet, np.full(len(jet), 20))
+    assert det.t_break == 1.0 and abs(det.where[0] - 0.5) < 2 * dx
+
+
 def test_spray_does_not_count():
     """Particles with fewer than 4 fluid neighbours (spray) above the water are not a jet."""
     water = _lattice(0.0, 1.0, 0.0, 0.2)

@@ -2,7 +2,7 @@
 
 A wave breaks when its front overturns: a jet of water is thrown forward and
 there is air *under* water.  At every sample the fluid is rasterised on columns of
-width 2 dx (per 2 dx-wide strip across the tank in 3-D) and cells of height dx; a column
+width 2 dx (per strip across the tank in 3-D, the width tiled by strips at least 2 dx wide) and cells of height dx; a column
 has overturned if, going down from its top, it holds at least ``min_jet`` occupied
 cells (the jet), then an empty gap of at least ``min_gap`` cells, then fluid again
 above the bed.  Only particles with at least 4 fluid neighbours (part of the body,
@@ -80,14 +80,17 @@ def overturned_column(pos, nnb, dx, x_min, x_max, y_max, z_max, min_jet, min_gap
     """(x, z) of the first overturned column, or (nan, nan)."""
     cw = 2.0 * dx  # column width: wide enough that lattice disorder leaves no false gaps
     nx = int((x_max - x_min) / cw) + 1
-    ny = int(y_max / cw) + 1
+    # strips across the tank (3-D) at least cw wide, tiling the width: a last strip narrower than cw (W = 0.39 m at
+    # dx = 0.03 m left one 0.03 m wide at the side wall) holds one particle across, and a lattice gap in it read as air
+    ny = max(1, int(y_max / cw))
+    wy = y_max / ny if y_max > 0.0 else 1.0
     nz = int(z_max / dx) + 1
     occ = np.zeros((nx, ny, nz), dtype=np.bool_)
     for i in range(pos.shape[0]):
         if nnb[i] < MIN_BODY_NEIGHBOURS:
             continue
         ix = int((pos[i, 0] - x_min) / cw)
-        iy = int(pos[i, 1] / cw)
+        iy = min(int(pos[i, 1] / wy), ny - 1)
         iz = int(pos[i, 2] / dx)
         if 0 <= ix < nx and 0 <= iy < ny and 0 <= iz < nz:
             occ[ix, iy, iz] = True

@@ -48,13 +48,12 @@ def test_a_lattice_gap_at_the_side_wall_is_not_air():
                           np.arange(0.0, 0.3, dx) + dx / 2, indexing="ij")
     pos = np.column_stack([x.ravel(), y.ravel(), z.ravel()])
     top = pos[:, 2].max()
-    gap = (pos[:, 1] > W - dx) & (np.abs(pos[:, 0] - 0.5) < 2 * dx) & (pos[:, 2] < top - 1.5 * dx) & (pos[:, 2] > top - 5 * dx)
-    layer = pos[~gap]
+    under_top = (np.abs(pos[:, 0] - 0.5) < 2 * dx) & (pos[:, 2] < top - 1.5 * dx) & (pos[:, 2] > top - 5 * dx)
+    layer = pos[~(under_top & (pos[:, 1] > W - dx))]
     det = breaking.BreakingDetector(dx, 0.0, 1.0, W, 1.0)
     det.update(1.0, layer, np.full(len(layer), 20))
     assert det.t_break is None
-    air = (np.abs(pos[:, 0] - 0.5) < 2 * dx) & (pos[:, 2] < top - 1.5 * dx) & (pos[:, 2] > top - 5 * dx)
-    jet = pos[~air]
+    jet = pos[~under_top]
     det = breaking.BreakingDetector(dx, 0.0, 1.0, W, 1.0)
     det.update(1.0, jet, np.full(len(jet), 20))
     assert det.t_break == 1.0 and abs(det.where[0] - 0.5) < 2 * dx

@@ -2,10 +2,10 @@
 
 A wave breaks when its front overturns: a jet of water is thrown forward and
 there is air *under* water.  At every sample the fluid is rasterised on columns of
-width 2 dx (per strip across the tank in 3-D, the width tiled by strips at least 2 dx wide) and cells of height dx; a column
-has overturned if, going down from its top, it holds at least ``min_jet`` occupied
-cells (the jet), then an empty gap of at least ``min_gap`` cells, then fluid again
-above the bed.  Only particles with at least 4 fluid neighbours (part of the body,
+width 2 dx (per strip across the tank in 3-D, the width tiled by strips at least 2 dx
+wide) and cells of height dx; a column has overturned if, going down from its top, it
+holds at least ``min_jet`` occupied cells (the jet), then an empty gap of at least
+``min_gap`` cells, then fluid again above the bed.  Only particles with at least 4 fluid neighbours (part of the body,
 not spray) count, and the tank up to a depth ahead of the paddle's furthest position is ignored.
 
 A run is classified from the first overturning time t_b and the time of maximum

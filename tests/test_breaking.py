@@ -57,6 +57,24 @@ def test_a_lattice_gap_at_the_side_wall_is_not_air():
     det = breaking.BreakingDetector(dx, 0.0, 1.0, W, 1.0)
     det.update(1.0, jet, np.full(len(jet), 20))
     assert det.t_break == 1.0 and abs(det.where[0] - 0.5) < 2 * dx
+    assert det.strips == [6, 6] and det.strip_y == pytest.approx((0.0, W / 6))  # across the width, 6 strips of 0.065
+
+
+def test_the_strip_of_a_local_overturning_is_recorded():
+    """3-D: a jet over air in the third of four 2 dx strips (W = 8 dx) is found there alone, strip y = [4, 6] dx;
+    in 2-D there are no strips across the tank: the span is None and the count [1, 1]."""
+    W = 8 * DX
+    x, y, z = np.meshgrid(np.arange(0.0, 1.0, DX) + DX / 2, np.arange(0.0, W - 1e-9, DX) + DX / 2,
+                          np.arange(0.0, 0.3, DX) + DX / 2, indexing="ij")
+    pos = np.column_stack([x.ravel(), y.ravel(), z.ravel()])
+    top = pos[:, 2].max()
+    under_top = (np.abs(pos[:, 0] - 0.5) < 2 * DX) & (pos[:, 2] < top - 1.5 * DX) & (pos[:, 2] > top - 5 * DX)
+    pos = pos[~(under_top & (pos[:, 1] > 4 * DX) & (pos[:, 1] < 6 * DX))]
+    det = breaking.BreakingDetector(DX, 0.0, 1.0, W, 1.0)
+    det.update(1.0, pos, np.full(len(pos), 20))
+    assert det.strips == [1, 4] and det.strip_y == pytest.approx((4 * DX, 6 * DX))
+    det = _detect(np.vstack([_lattice(0.0, 1.0, 0.0, 0.2), _lattice(0.6, 0.8, 0.28, 0.36)]))
+    assert det.strips == [1, 1] and det.strip_y is None
 
 
 def test_spray_does_not_count():

@@ -77,7 +77,9 @@ def grilli_limit(beta_deg, s0):
 
 @nb.njit(cache=True)
 def overturned_column(pos, nnb, dx, x_min, x_max, y_max, z_max, min_jet, min_gap):
-    """(x, z) of the first overturned column, or (nan, nan)."""
+    """(x, z, strip, strips_hit, strips) of the first overturned column (smallest x, then smallest y): its centre
+    x, the top of its jet z, the index of its strip across the tank, how many of the ``strips`` strips hold an
+    overturned column anywhere, and their number (1 in 2-D); (nan, nan, -1, 0, strips) if none."""
     cw = 2.0 * dx  # column width: wide enough that lattice disorder leaves no false gaps
     nx = int((x_max - x_min) / cw) + 1
     # strips across the tank (3-D) at least cw wide, tiling the width: a last strip narrower than cw (W = 0.39 m at
@@ -94,6 +96,8 @@ def overturned_column(pos, nnb, dx, x_min, x_max, y_max, z_max, min_jet, min_gap
         iz = int(pos[i, 2] / dx)
         if 0 <= ix < nx and 0 <= iy < ny and 0 <= iz < nz:
             occ[ix, iy, iz] = True
+    hit = np.zeros(ny, dtype=np.bool_)
+    x_b, z_b, strip = np.nan, np.nan, -1
     for ix in range(nx):
         for iy in range(ny):
             iz = nz - 1
@@ -108,8 +112,10 @@ def overturned_column(pos, nnb, dx, x_min, x_max, y_max, z_max, min_jet, min_gap
                 iz -= 1
             gap = gap_top - iz
             if top >= 0 and iz >= 0 and jet >= min_jet and gap >= min_gap:
-                return x_min + (ix + 0.5) * cw, (top + 0.5) * dx
-    return np.nan, np.nan
+                hit[iy] = True
+                if strip < 0:
+                    x_b, z_b, strip = x_min + (ix + 0.5) * cw, (top + 0.5) * dx, iy
+    return x_b, z_b, strip, int(hit.sum()), ny
 
 
 def regime(t_break, t_runup) -> str:
@@ -120,19 +126,28 @@ def regime(t_break, t_runup) -> str:
 
 
 class BreakingDetector:
-    """Records the first overturning (time and place) of a run."""
+    """Records the first overturning of a run: its time, place (x, z), the span [y0, y1] of its strip across the
+    tank (3-D; None in 2-D) and how many of the strips overturned in that sample (a lone strip at a side wall is
+    worth a look; a real breaker overturns across the width)."""
 
     def __init__(self, dx, x_min, x_max, width, z_max, min_jet=2, min_gap=3):
         self.args = (dx, x_min, x_max, width, z_max, min_jet, min_gap)
+        self.width = width
         self.t_break = None
         self.where = None
+        self.strip_y = None
+        self.strips = None  # [overturned, in all]
 
     def update(self, t, pos, nnb):
         if self.t_break is not None:
             return
-        x, z = overturned_column(pos, nnb, *self.args)
+        x, z, strip, hit, ny = overturned_column(pos, nnb, *self.args)
         if np.isfinite(x):
             self.t_break, self.where = t, (float(x), float(z))
+            self.strips = [int(hit), int(ny)]
+            if self.width > 0.0:
+                wy = self.width / ny
+                self.strip_y = (strip * wy, (strip + 1) * wy)
 
     def regime(self, t_runup):
         return regime(self.t_break, t_runup)

@@ -513,6 +513,13 @@ def _regime_map(s, out):
     return _save(fig, out / f"regimes_{s.slug}.png")
 
 
+def _strips(r) -> str | None:
+    """'k of n': of the n strips across a 3-D tank, how many overturned in the sample that first broke (a lone
+    strip at a side wall is suspect; a breaker overturns across the width); None in 2-D or before 0.5.23."""
+    k, n = r.get("break_strips_overturned"), r.get("break_strips_total")
+    return f"{int(k)} of {int(n)}" if k is not None and n is not None and k == k and n == n and n > 1 else None
+
+
 def _breaking_section(s) -> str:
     lines = ["Breaking thresholds found (smallest H/D that broke, per slope; criterion: overturning surface, "
              "see `uprush.breaking`):", ""]
@@ -532,10 +539,11 @@ def _breaking_section(s) -> str:
               "S0 = 1.521 tan β / √(H/D): no breaking above 0.37, surging 0.30-0.37, plunging below 0.30; on a 20° "
               "beach S0 stays above 0.63 for every solitary wave (H/D ≤ 0.78), so none should break during "
               "run-up. Each case against it:", ""]
-    lines.append(_md_table(["case", "S0", "Grilli type", "model regime", "t_break (s)", "t_runup (s)"],
+    lines.append(_md_table(["case", "S0", "Grilli type", "model regime", "t_break (s)", "x_break (m)",
+                            "strips overturned", "t_runup (s)"],
                            [[r["label"], slope_parameter(r["beta_deg"], r["H_over_D"]),
                              grilli_type(r["beta_deg"], r["H_over_D"]), r["breaking"], r.get("t_break_s"),
-                             r.get("t_runup_s")]
+                             r.get("x_break_m"), _strips(r), r.get("t_runup_s")]
                             for r in sorted(s.done, key=lambda r: (r["beta_deg"], r["H_over_D"]))
                             if r["breaking"] != "none" or grilli_type(r["beta_deg"], r["H_over_D"]) != "none"]))
     return "\n".join(lines)

@@ -251,7 +251,7 @@ class Simulation:
             "R": self.runup.R, "t_R": self.runup.t_R, "x_R": self.runup.x_R, "last": list(self.runup.last),
             "body": [self.runup_body.R, self.runup_body.t_R, self.runup_body.x_R, *self.runup_body.last],
             "dt0": self.dt0, "dt": self.dt,
-            "ep0": self._ep0, "reflections_checked": self._reflections_checked, "spray_checked": self._spray_checked, "t_break": self.breaking.t_break, "where": self.breaking.where, "u_since": self._u_since,
+            "ep0": self._ep0, "reflections_checked": self._reflections_checked, "spray_checked": self._spray_checked, "t_break": self.breaking.t_break, "where": self.breaking.where, "strip_y": self.breaking.strip_y, "strips": self.breaking.strips, "u_since": self._u_since,
             "next_sample": self.next_sample, "next_snap": self.next_snap, "wall_s": self.wall_s, "threads": self.threads,
             "snapshots": self.snapshots.entries if self.snapshots else [],
             "rows": np.array(self.rows, dtype=np.float64).reshape(len(self.rows), len(self.header)),
@@ -270,6 +270,8 @@ class Simulation:
         self._spray_checked = d.get("spray_checked", self.model.spray_resets)  # none before 0.5.17
         self.breaking.t_break = d["t_break"]
         self.breaking.where = tuple(d["where"]) if d["where"] is not None else None
+        self.breaking.strip_y = tuple(d["strip_y"]) if d.get("strip_y") is not None else None  # none before 0.5.23
+        self.breaking.strips = list(d["strips"]) if d.get("strips") is not None else None
         self._u_since = d.get("u_since", 0.0)  # checkpoints before 0.5.6: the sampled u_max alone
         self.next_sample, self.next_snap, self.wall_s = d["next_sample"], d["next_snap"], d["wall_s"]
         before = [int(k) for k in d.get("threads", [])]  # checkpoints before 0.5.11 did not say
@@ -502,6 +504,8 @@ class Simulation:
             "breaking": self.breaking.regime(self.runup_body.t_R),  # the body of water's run-up time
             "t_break_s": self.breaking.t_break,
             "break_xz_m": self.breaking.where,
+            "break_strip_y_m": self.breaking.strip_y,  # 3-D: the span across the tank of the first overturned column
+            "break_strips": self.breaking.strips,  # [strips with an overturned column in that sample, strips in all]
             "n_fluid": m.n_fluid,
             "n_wall": m.n_wall,
             "steps": m.steps,

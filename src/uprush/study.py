@@ -56,7 +56,7 @@ STUDY_FILE = "study.toml"
 TABLE_COLUMNS = [
     "label", "group", "realisation", "key", "status", "dim", "H_over_D", "beta_deg", "depth_m", "spacing_m", "viscosity", "n_fluid", "n_wall",
     "R_over_D", "t_runup_s", "R_over_D_rest", "R_over_D_body", "shoreline_rest_offset_m", "runup_law_R_over_D", "u_max", "t_u_max_s", "omega_max", "t_omega_max_s", "breaking",
-    "t_break_s", "wall_reflections", "steps", "sim_time_s", "wall_s", "wall_s_per_sim_s", "particle_steps_per_s", "error",
+    "t_break_s", "x_break_m", "break_strips_overturned", "break_strips_total", "wall_reflections", "steps", "sim_time_s", "wall_s", "wall_s_per_sim_s", "particle_steps_per_s", "error",
     "uprush_version", "uprush_commit",
 ]
 
@@ -468,6 +468,10 @@ def row(p: PlannedCase, d: Path) -> dict:
             s.update(_extremes_from_samples(d / "timeseries.csv", s["resolved"]["paddle_start"]))
         if s.get("t_runup_body_s") is not None and "breaking" in s:  # before 0.5.6: the paper gauge's t_R
             s["breaking"] = breaking.regime(s.get("t_break_s"), s["t_runup_body_s"])
+    if s.get("break_xz_m"):
+        s["x_break_m"] = s["break_xz_m"][0]
+    if s.get("break_strips"):  # since 0.5.23
+        s["break_strips_overturned"], s["break_strips_total"] = s["break_strips"]
     for k in TABLE_COLUMNS:
         if k not in r:
             r[k] = s.get(k)

@@ -54,8 +54,8 @@ def _row(label, k, status="done", R=None, breaking="none", group=None):
 def test_merge_gives_the_mean_and_spread_of_the_finished_realisations():
     """Mean and sample standard deviation by hand (0.27, 0.28, 0.29: 0.28 and 0.01), the regime most runs found, a case
     whose runs have not finished keeps its status, and the standard error of a difference is the hypot of the two."""
-    rows = [_row("a", 0, R=0.27), _row("a", 1, R=0.28, breaking="washback"), _row("a", 2, R=0.29),
-            _row("b", 0, R=0.5), _row("b", 1, status="failed"), _row("c", 0, status="pending"),
+    rows = [_row("a", 0, R=0.27), {**_row("a", 1, R=0.28, breaking="washback"), "x_break_m": 2.5}, _row("a", 2, R=0.29),
+            {**_row("b", 0, R=0.5), "x_break_m": 2.7}, _row("b", 1, status="failed"), _row("c", 0, status="pending"),
             _row("c", 1, status="running"), _row("d", 0, R=0.4), _row("d", 1, R=0.44)]
     a, b, c, d = ensemble.merge(rows)
     assert a["label"] == "a" and a["realisations"] == 3 and a["realisations_planned"] == 3
@@ -63,6 +63,7 @@ def test_merge_gives_the_mean_and_spread_of_the_finished_realisations():
     assert a["u_max"] == pytest.approx(0.56, abs=1e-12)
     assert a["breaking"] == "none" and a["breaking_votes"] == {"none": 2, "washback": 1}
     assert ensemble.standard_error(a) == pytest.approx(0.01 / math.sqrt(3))
+    assert a["x_break_m"] is None and b["x_break_m"] == 2.7  # one run's breaking place: kept for a single finished run
     assert b["status"] == "done" and b["realisations"] == 1 and b["realisations_failed"] == 1 and b["R_over_D_sd"] is None
     assert ensemble.standard_error(b) is None and ensemble.difference_error(a, b) is None
     assert c["status"] == "running" and c["realisations"] == 0

@@ -12,7 +12,8 @@ the finished realisations in every result column of ``MEAN_KEYS``, with ``realis
 finished), ``realisations_planned``, ``realisations_failed``, ``R_over_D_sd`` and ``R_over_D_values``;
 the breaking regime is the one most of them found (a tie: realisation 0's; ``breaking_votes`` has the count of
 each).  The other columns (``key``: the run whose files Fig. 5 and the profiles show) are realisation 0's, or its
-first finished realisation's.
+first finished realisation's, but for where the first breaking was (``PER_RUN_KEYS``), which is one run's and has no
+mean: it is left out (None) of a case with more than one finished realisation.
 """
 
 from __future__ import annotations
@@ -25,6 +26,8 @@ from collections import Counter
 MEAN_KEYS = ("R_over_D", "t_runup_s", "R_over_D_rest", "R_over_D_body", "shoreline_rest_offset_m", "u_max",
              "t_u_max_s", "omega_max", "t_omega_max_s", "t_break_s", "steps", "sim_time_s", "wall_s",
              "wall_s_per_sim_s", "particle_steps_per_s")
+#: result columns of one run that neither average nor stand for the case: None once two or more realisations finished
+PER_RUN_KEYS = ("x_break_m", "break_strips_overturned", "break_strips_total")
 
 
 def finite(v) -> bool:
@@ -53,6 +56,8 @@ def _merged(label: str, members: list[dict]) -> dict:
     for k in MEAN_KEYS:
         vals = [m[k] for m in done if finite(m.get(k))]
         r[k] = statistics.fmean(vals) if vals else None
+    if len(done) > 1:
+        r.update(dict.fromkeys(PER_RUN_KEYS))
     values = [m["R_over_D"] for m in done if finite(m.get("R_over_D"))]
     r["R_over_D_values"] = values
     r["R_over_D_sd"] = statistics.stdev(values) if len(values) > 1 else None

@@ -77,9 +77,9 @@ def grilli_limit(beta_deg, s0):
 
 @nb.njit(cache=True)
 def overturned_column(pos, nnb, dx, x_min, x_max, y_max, z_max, min_jet, min_gap):
-    """(x, z, strip, strips_hit, strips) of the first overturned column (smallest x, then smallest y): its centre
-    x, the top of its jet z, the index of its strip across the tank, how many of the ``strips`` strips hold an
-    overturned column anywhere, and their number (1 in 2-D); (nan, nan, -1, 0, strips) if none."""
+    """(x, z, y0, y1, strips_hit, strips) of the first overturned column (smallest x, then smallest y): its centre
+    x, the top of its jet z, the span [y0, y1] of its strip across the tank (nan in 2-D), how many of the ``strips``
+    strips hold an overturned column anywhere, and their number (1 in 2-D); (nan, nan, nan, nan, 0, strips) if none."""
     cw = 2.0 * dx  # column width: wide enough that lattice disorder leaves no false gaps
     nx = int((x_max - x_min) / cw) + 1
     # strips across the tank (3-D) at least cw wide, tiling the width: a last strip narrower than cw (W = 0.39 m at
@@ -115,7 +115,8 @@ def overturned_column(pos, nnb, dx, x_min, x_max, y_max, z_max, min_jet, min_gap
                 hit[iy] = True
                 if strip < 0:
                     x_b, z_b, strip = x_min + (ix + 0.5) * cw, (top + 0.5) * dx, iy
-    return x_b, z_b, strip, int(hit.sum()), ny
+    y0 = strip * wy if strip >= 0 and y_max > 0.0 else np.nan
+    return x_b, z_b, y0, y0 + wy, int(hit.sum()), ny
 
 
 def regime(t_break, t_runup) -> str:
@@ -132,7 +133,6 @@ class BreakingDetector:
 
     def __init__(self, dx, x_min, x_max, width, z_max, min_jet=2, min_gap=3):
         self.args = (dx, x_min, x_max, width, z_max, min_jet, min_gap)
-        self.width = width
         self.t_break = None
         self.where = None
         self.strip_y = None
@@ -141,13 +141,11 @@ class BreakingDetector:
     def update(self, t, pos, nnb):
         if self.t_break is not None:
             return
-        x, z, strip, hit, ny = overturned_column(pos, nnb, *self.args)
+        x, z, y0, y1, hit, ny = overturned_column(pos, nnb, *self.args)
         if np.isfinite(x):
             self.t_break, self.where = t, (float(x), float(z))
             self.strips = [int(hit), int(ny)]
-            if self.width > 0.0:
-                wy = self.width / ny
-                self.strip_y = (strip * wy, (strip + 1) * wy)
+            self.strip_y = (float(y0), float(y1)) if np.isfinite(y0) else None
 
     def regime(self, t_runup):
         return regime(self.t_break, t_runup)

@@ -59,3 +59,47 @@ def test_rms_error_counts_a_lab_tongue_the_model_does_not_reach():
     tongue = (x >= -3.0) & (x < -1.0)
     err, used = profiles.rms_error(x, model, x[tongue], lab[tongue], cot)
     assert used == tongue.sum() and err == pytest.approx(0.05, rel=1e-9)
+
+
+def test_secondary_profiles_are_read_in_the_lab_frame():
+    """The digitised H/d = 0.28 profiles (Basilisk's beach.c; shared/validation) come in the frame of the NTHMP
+    files, x/d from the initial shoreline positive offshore: at t* = 10 the wave, still over the constant depth
+    (x/d up to the toe's 19.85), has its crest at H/d = 0.28 within 0.01 d, and by t* = 40-45 its tongue has run up
+    the beach (x/d < 0) to 0.40-0.50 d above still water (the snapshots reach 0.425 d; the lab's maximum run-up of
+    waves of H/d 0.26-0.30 is 0.49-0.55 d, synolakis1987_runup_cot19.85.csv, between the snapshots)."""
+    from uprush import validation
+
+    vfolder = validation.find()
+    if vfolder is None:
+        pytest.skip("no validation data (shared/validation)")
+    p = validation.profiles(vfolder, 0.28)
+    assert p["source"] != "lab" and "secondary" in p["note"]
+    assert sorted(set(p["t_star"])) == [10.0 + 5 * k for k in range(12)]
+    first = p["t_star"] == 10.0
+    assert p["x_over_d"][first].max() < 19.85 and p["x_over_d"][first].min() > 0.0
+    assert p["eta_over_d"][first].max() == pytest.approx(0.28, abs=0.01)
+    late = (p["t_star"] >= 40.0) & (p["t_star"] <= 45.0)
+    assert 0.40 < (-p["x_over_d"][late] / 19.85).max() < 0.50
+    assert validation.profiles(vfolder, 0.3)["note"] == "" and validation.profiles(vfolder, 0.25) is None
+
+
+def test_report_compares_every_snapshot_with_the_lab(tmp_path):
+    """The report's profile section: one row and one panel per t* (12 of them in two columns), and the RMS
+    error of a model surface 0.01 d above the lab points at every t* is 0.01 d; a secondary source says so."""
+    from types import SimpleNamespace as NS
+
+    from uprush import output, report
+
+    stars = [10.0 + 5 * k for k in range(12)]
+    x = np.linspace(-10.0, 25.0, 141)
+    lab = {"t_star": np.repeat(stars, 20), "x_over_d": np.tile(np.linspace(0.5, 19.0, 20), 12),
+           "source": "lab, digitised (test)", "note": "a secondary source"}
+    lab["eta_over_d"] = 0.05 * np.sin(lab["x_over_d"])
+    rows = [[ts, 0.0, 0.0, xd, 0.05 * math.sin(xd) + 0.01] for ts in stars for xd in x]
+    output.write_csv(tmp_path / "profiles.csv", ["t_star", "t", "x", "x_over_d", "eta_over_d"], rows)
+    md = report._profiles(NS(tag="2-D", slug="2d"), {"H_over_D": 0.28, "beta_deg": 2.8844}, tmp_path / "profiles.csv",
+                          lab, tmp_path)
+    table = [ln for ln in md.splitlines() if ln.startswith("| ") and ln[2].isdigit()]
+    assert len(table) == 12 and "a secondary source" in md
+    assert all(float(ln.split("|")[4]) == pytest.approx(0.01, abs=2e-4) for ln in table)  # interpolated sin: 1e-4
+    assert (tmp_path / "bp4_profiles_Hd0.28_2d.png").exists()

@@ -693,12 +693,16 @@ def bp4(s: _Study, out: Path, vfolder) -> str:
 
 
 def _profiles(s, r, prof: Path, labp, out) -> str:
+    """The model's free-surface profiles against the lab's (``validation.profiles``) at each t*: RMS error and a
+    figure, one panel per t* (two columns beyond four)."""
     from .profiles import rms_error
 
     m = np.genfromtxt(prof, delimiter=",", names=True)
     stars = sorted(set(m["t_star"]))
-    fig, axes = plt.subplots(len(stars), 1, figsize=(7, 2 * len(stars)), sharex=True)
-    axes = np.atleast_1d(axes)
+    ncols = 1 if len(stars) <= 4 else 2
+    nrows = math.ceil(len(stars) / ncols)
+    fig, axes = plt.subplots(nrows, ncols, figsize=(7 if ncols == 1 else 11, 2 * nrows), sharex=True, squeeze=False)
+    axes = axes.flatten()
     rows = []
     for ax, ts in zip(axes, stars):
         mm = m[m["t_star"] == ts]
@@ -707,19 +711,23 @@ def _profiles(s, r, prof: Path, labp, out) -> str:
                               1.0 / math.tan(math.radians(r["beta_deg"])))
         rows.append([ts, int(ll.sum()), used, err])
         ax.plot(mm["x_over_d"], mm["eta_over_d"], "r-", lw=1, label=f"uprush {s.tag}")
-        ax.plot(labp["x_over_d"][ll], labp["eta_over_d"][ll], "k.", ms=3, label="lab")
+        ax.plot(labp["x_over_d"][ll], labp["eta_over_d"][ll], "k.", ms=3, label=labp["source"])
         xb = np.linspace(-10, 25, 50)
         ax.plot(xb, np.where(xb < 19.85, -xb / 19.85, -1.0), "-", color="0.6", lw=0.8)
         ax.set_ylim(-0.15, 0.6)
         ax.set_ylabel("η/d")
         ax.set_title(f"t* = {ts:g}: RMS error {err:.4f} d", fontsize=8)
+    for ax in axes[len(stars):]:
+        ax.set_visible(False)
     axes[0].legend(fontsize=7)
-    axes[-1].set_xlim(25, -10)
-    axes[-1].set_xlabel("x/d (from the initial shoreline, offshore positive)")
+    axes[0].set_xlim(25, -10)
+    for ax in axes[max(0, len(stars) - ncols):len(stars)]:
+        ax.set_xlabel("x/d (from the initial shoreline, offshore positive)")
     fig.suptitle(f"BP4 free surface, H/d = {r['H_over_D']:g} ({s.tag})", fontsize=10)
     name = _save(fig, out / f"bp4_profiles_Hd{r['H_over_D']:g}_{s.slug}.png")
     one = f", of realisation {r.get('realisation') or 0}, one run of {r['realisations']}" if r.get("realisations", 1) > 1 else ""
-    return "\n".join([f"Free-surface profiles, H/d = {r['H_over_D']:g}{one} (RMS of η/d at the lab points the model's profile spans; where it has no water on the beach, its surface is the dry bed):", "",
+    source = f", against the {labp['source']} profiles ({labp['note']})" if labp["note"] else ""
+    return "\n".join([f"Free-surface profiles, H/d = {r['H_over_D']:g}{one}{source} (RMS of η/d at the lab points the model's profile spans; where it has no water on the beach, its surface is the dry bed):", "",
                       _md_table(["t*", "lab points", "used", "RMS error (η/d)"], rows), "", f"![profiles]({name})"])
 
 

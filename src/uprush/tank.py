@@ -62,7 +62,8 @@ def expected_runup(H_over_D: float, beta_deg: float) -> float:
 
 
 def smallest_runup(H_over_D: float, beta_deg: float) -> float:
-    """Lower bound of the expected R/D: the law, or for breaking waves also the lab fit R/D = 1.109 (H/D)^0.583 (Eq. 21)."""
+    """Lower bound of the expected R/D: the smaller of ``expected_runup`` (the law, or past the run-up-breaking
+    limit Eq. 22) and the lab fit R/D = 1.109 (H/D)^0.583 (Eq. 21), whatever the regime."""
     return min(expected_runup(H_over_D, beta_deg), 1.109 * H_over_D**0.583)
 
 

@@ -59,7 +59,7 @@ def cost_of_resolving(c: case_mod.Case, calibration: tuple[float, int] | None = 
     large tank taken to cost what one of the finished cases did."""
     fine = study_mod.resolving(c)
     if fine is None:
-        return "no spacing resolves it"
+        return "a finer spacing does not mend it"
     dx, D = fine.particles.spacing, fine.tank.depth
     particles, steps = study_mod.estimated_size(fine)
     text = (f"resolving it takes particles.spacing = {dx:.3g} m (D/Δ = {D / dx:.3g}, "

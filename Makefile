@@ -45,7 +45,8 @@ validate-3d: setup   ## 3-D Table 1 (dx 0.03, 0.025 m), H/D 0.2, 0.3, 0.65 and 0
 	$(BIN)/uprush report runs/validate
 
 # Table 2's acceptance set (H >= 4 Delta at the study's Delta = 0.02 m, 11 cases) again at D/Delta = 40 (Delta = 0.01 m, at which
-# the study already runs its two D = 0.2 m cases, 4 min); the report then sets each case beside its Delta = 0.02 m run (section Resolution)
+# the study already runs its two D = 0.2 m cases, 4 min); the report then sets each case beside its Delta = 0.02 m run (section Resolution);
+# 0.5.24 on 2 cores: 1 h 17 min, 10 of the 11 within 20 % of Table 2
 validate-fine: setup ## Table 2's 11 acceptance cases at Delta = 0.01 m into runs/validate, then the report
 	-$(BIN)/uprush study parameter --set particles.spacing=0.01 --only 'HD0.2_*' --only 'HD0.25_*' \
 		--only 'HD0.3_beta20*' --only 'HD0.35_*' --only 'HD0.4_*' \

@@ -77,8 +77,7 @@ def test_amplitude(wave_run):
     model, rows, _ = wave_run
     wave, x0 = model.wave, model.tank.x_piston
     t, eta = rows[:, 0], rows[:, -2]
-    front = wave.crest_time(x0 + 5 * D, x0) - 3.0 / (wave.k * wave.celerity)
-    height = np.nanmax(eta) - level_ahead(t, eta, front)
+    height = np.nanmax(eta) - level_ahead(t, eta, wave.front_time(x0 + 5 * D, x0))
     assert height == pytest.approx(H_OVER_D * D, rel=0.10)
 
 

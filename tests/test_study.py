@@ -157,8 +157,9 @@ def test_forecast_times_the_pending_cases_by_the_finished_ones(four, on_cluster,
 
 def test_a_skipped_case_states_the_spacing_that_resolves_it_and_its_cost():
     """Table 2's 1:19.85 cases (H = 6 mm) are skipped at the study's spacing; ``study.resolving`` gives the
-    largest spacing whose physics ``case.check`` accepts, one spacing per wave height (Δ = H): 1 % coarser is
-    refused.  The cost is that tank's size, and with a rate (particle-steps per wall second) its size over it."""
+    largest spacing whose physics ``case.check`` accepts, one spacing per wave height (Δ = H, to the three digits
+    it prints, rounded down so that the printed value is accepted): 1 % coarser is refused.  The cost is that
+    tank's size, and with a rate (particle-steps per wall second) its size over it."""
     from uprush import case as case_mod
     from uprush import forecast
 
@@ -167,11 +168,13 @@ def test_a_skipped_case_states_the_spacing_that_resolves_it_and_its_cost():
     assert case_mod.check(c)
     fine = study.resolving(c)
     H = c.wave.height_ratio * c.tank.depth
-    assert fine.particles.spacing == pytest.approx(H, rel=1e-12) and not case_mod.check(fine)
+    assert 0.998 * H <= fine.particles.spacing <= H and not case_mod.check(fine)
     assert case_mod.check(study._override(fine, {"particles.spacing": 1.01 * H}, c.name))
     particles, steps = study.estimated_size(fine)
     text = forecast.cost_of_resolving(c, (particles * steps / 7200.0, 3))
-    assert "particles.spacing = 0.00589 m (D/Δ = 52.6, 2.63x finer)" in text
+    assert "particles.spacing = 0.00588 m (D/Δ = 52.7, 2.64x finer)" in text
+    printed = float(text.split("particles.spacing = ")[1].split(" m")[0])
+    assert not case_mod.check(study._override(c, {"particles.spacing": printed}, c.name))
     assert text.endswith(", 2.0 h on one worker at the median rate of the 3 finished case(s)")
     assert "on one worker" not in forecast.cost_of_resolving(c)
 

@@ -61,8 +61,7 @@ def crests(request):
         smooth = np.convolve(np.where(ok, eta, 0.0), np.ones(10), mode="same") / np.maximum(
             np.convolve(ok.astype(float), np.ones(10), mode="same"), 1.0)  # 0.05 s mean: the surface's particle noise
         near = np.abs(t - crest) < 0.5
-        front = crest - 3.0 / (wave.k * wave.celerity)  # eta = H sech^2(3) = 1 % of H ahead of this
-        heights.append(float(smooth[near].max() - level_ahead(t, eta, front)))
+        heights.append(float(smooth[near].max() - level_ahead(t, eta, wave.front_time(x0 + g * D, x0))))
     return heights
 
 

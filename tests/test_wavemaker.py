@@ -115,3 +115,13 @@ def test_motion_is_displacement_and_velocity(theory):
         x, u = w.motion(float(t))
         assert x == pytest.approx(float(w.displacement(t)), abs=1e-13)
         assert u == pytest.approx(float(w.velocity(t)), abs=1e-13)
+
+
+def test_front_is_where_the_wave_is_one_percent_of_its_height():
+    """The front reaches x when the first-order wave there is H sech^2(3) = 0.99 % of H (Goring's shape), 3 / (k C)
+    before the crest, and it moves at C."""
+    w = Goring(0.04, 0.2, t_start=3.0)
+    x_rest, x = 1.0, 2.2
+    ahead = w.celerity * (w.crest_time(x, x_rest) - w.front_time(x, x_rest))  # crest-to-front distance (m)
+    assert w.elevation(ahead) / w.H == pytest.approx(np.cosh(3.0) ** -2, rel=1e-12)
+    assert w.front_time(x + w.celerity, x_rest) - w.front_time(x, x_rest) == pytest.approx(1.0, rel=1e-12)

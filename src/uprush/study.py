@@ -377,10 +377,14 @@ def estimated_size(c: case_mod.Case) -> tuple[float, float]:
 def resolving(c: case_mod.Case) -> case_mod.Case | None:
     """The case at the largest particle spacing whose physics ``case.check`` accepts: one spacing per wave
     height, four per depth (and in 3-D per width); None if that is not enough.  What a skipped case would take
-    (``forecast.cost_of_resolving``)."""
+    (``forecast.cost_of_resolving``), to three significant digits, rounded down: the value it prints, typed back as
+    ``--set particles.spacing=...``, is accepted."""
     D = c.tank.depth
     dx = min([c.particles.spacing, c.wave.height_ratio * D, D / 4] + ([c.tank.width / 4] if c.dim == 3 else []))
-    fine = _override(c, {"particles.spacing": dx}, c.name)
+    typed = float(f"{dx:.3g}")
+    if typed > dx:
+        typed = float(f"{typed - 10.0 ** (math.floor(math.log10(dx)) - 2):.3g}")
+    fine = _override(c, {"particles.spacing": typed}, c.name)
     return None if case_mod.check(fine) else fine
 
 

@@ -117,6 +117,10 @@ class SolitaryPaddle:
         position x_rest + S/2 at t_mid and moves at C, t = t_mid + (x - x_rest - S/2) / C."""
         return self.t_mid + (x - x_rest - 0.5 * self.stroke) / self.celerity
 
+    def front_time(self, x, x_rest) -> float:
+        """Time the front reaches x: eta = H sech^2(3) = 1 % of H, 3 / (k C) before the crest (``crest_time``)."""
+        return self.crest_time(x, x_rest) - 3.0 / (self.k * self.celerity)
+
     @cached_property
     def travel(self) -> float:
         """Distance the paddle actually covers, 99.9 % of S."""

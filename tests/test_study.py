@@ -582,6 +582,27 @@ def test_growth_exponent_fits_each_beach_and_the_lab():
     assert "29 non-breaking runs" in md and "b = **1.01**" in md
 
 
+def test_1985_cases_are_set_against_the_laboratorys_own_runs():
+    """Table 2's H/D 0.021 case (D = 0.2914 m, the 1:19.85 beach) is Synolakis (1987)'s run at d = 29.14 cm, R/d 0.076
+    (shared/validation/synolakis1987_runup_cot19.85.csv): a model at 0.0707 reads -7.0 % of it, the paper's 0.1246
+    +63.9 %; a case on another beach, or without the lab data, adds nothing."""
+    from uprush import report, validation
+
+    beta = float(np.degrees(np.arctan(1 / 19.85)))
+    rows = [dict(H_over_D=0.021, beta_deg=round(beta, 3), depth_m=0.2914, spacing_m=0.00611, R_over_D=0.0707,
+                 paper_R_over_D=0.1246),
+            dict(H_over_D=0.2, beta_deg=20.0, depth_m=0.4, spacing_m=0.02, R_over_D=0.5, paper_R_over_D=0.6)]
+    assert report.against_lab(rows, None) == []
+    vfolder = validation.find()
+    if vfolder is None:
+        pytest.skip("no validation data (shared/validation)")
+    md = "\n".join(report.against_lab(rows, vfolder))
+    line = next(ln for ln in md.splitlines() if ln.startswith("| 0.021 "))
+    assert "| 0.0707 | 0.1246 | 0.076 | 1 | -6.974 | 63.95 |" in line, line
+    assert "| 0.2 " not in md
+    assert report.against_lab(rows[1:], vfolder) == []
+
+
 def test_2d_against_3d_pairs_the_cases_both_studies_finished():
     """The report sets each case that a 2-D and a 3-D study of one kind both finished with the same physics side
     by side (3-D vs 2-D and each vs the paper, in % of the reference), and puts the finest 3-D level against the

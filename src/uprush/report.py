@@ -317,7 +317,7 @@ def parameter(s: _Study, out: Path, vfolder) -> str:
                f"{len(d) - len(calm)} of them break in the backwash"
                + (f", and the {len(calm)} that never break give a mean |diff| of {calm.mean():.1f} %." if calm.size else ".")]
     done = [r for r in t2 if r["status"] == "done"]
-    md += against_law(done) + growth(done, vfolder) + similarity(done)
+    md += against_law(done) + growth(done, vfolder) + against_lab(done, vfolder) + similarity(done)
     extra = [r for r in s.done if r.get("paper_R_over_D") is None]
     if extra:
         md += ["", "Cases beyond Table 2 (breaking waves, other beaches):", ""]
@@ -395,6 +395,30 @@ def growth(rows, vfolder) -> list[str]:
                f"H/d {lab['H_over_d'][calm].min():g}-{lab['H_over_d'][calm].max():g}) grow with b = **{b:.2f}** "
                f"(a = {a:.2f}), not 5/4: there the law over-predicts the run-up more, the higher the wave."]
     return md
+
+
+def against_lab(rows, vfolder) -> list[str]:
+    """Table 2's cases on the laboratory's 1:19.85 beach against the laboratory's own runs (Synolakis 1987,
+    ``validation.runup``) of the same H/d (to the data's three decimals) and depth (within 0.5 cm): the model's and
+    the paper's R/D in % of the lab's mean R/d; Markdown lines (none without such cases or the lab data)."""
+    if vfolder is None:
+        return []
+    lab = validation.runup(vfolder)
+    table = []
+    for r in sorted(rows, key=lambda r: r["H_over_D"]):
+        cot = 1.0 / np.tan(np.radians(r["beta_deg"]))
+        sel = ((np.abs(lab["slope_cot"] - cot) < 0.05) & (np.abs(lab["H_over_d"] - r["H_over_D"]) < 5e-4)
+               & (np.abs(lab["d_cm"] - 100.0 * r["depth_m"]) < 0.5))
+        if sel.any():
+            R_lab = float(lab["R_over_d"][sel].mean())
+            table.append([r["H_over_D"], r["depth_m"], r["spacing_m"], r["R_over_D"], r["paper_R_over_D"], R_lab,
+                          int(sel.sum()), _rel(r["R_over_D"], R_lab), _rel(r["paper_R_over_D"], R_lab)])
+    if not table:
+        return []
+    return ["", "Table 2's cases on the 1:19.85 beach are runs of Synolakis (1987): against the laboratory's R/d for "
+            "the same H/d and depth.", "",
+            _md_table(["H/D", "D (m)", "Δ (m)", "R/D", "paper R/D", "lab R/d", "lab runs", "model vs lab %",
+                       "paper vs lab %"], table)]
 
 
 def similarity(rows) -> list[str]:

@@ -4,7 +4,8 @@ Per study kind (see ``study``):
 
 * ``convergence`` — Table 1 beside the paper: particles, wall time per simulated
   second, R/D, error against the finest and the next finer level;
-* ``parameter`` — Table 2 beside the paper with the relative difference; Fig. 3
+* ``parameter`` — Table 2 beside the paper with the relative difference (its 1:19.85 cases also beside the
+  laboratory's runs of the same H/d and depth, ``against_lab``); Fig. 3
   (R/D vs H/D per slope with the run-up law, Eq. 18); Fig. 4 (log-log, breaking and
   non-breaking, Eqs. 18, 21, 22 and a fit R/D = a (H/D)^b to the runs that break
   during run-up, or in the washback where fewer than two break during run-up); the regime of every

@@ -168,7 +168,8 @@ def test_a_skipped_case_states_the_spacing_that_resolves_it_and_its_cost():
     assert case_mod.check(c)
     fine = study.resolving(c)
     H = c.wave.height_ratio * c.tank.depth
-    assert 0.998 * H <= fine.particles.spacing <= H and not case_mod.check(fine)
+    unit = 1e-5  # the third significant digit of H = 0.00589 m
+    assert 0.0 <= H - fine.particles.spacing <= unit * (1 + 1e-9) and not case_mod.check(fine)
     assert case_mod.check(study._override(fine, {"particles.spacing": 1.01 * H}, c.name))
     particles, steps = study.estimated_size(fine)
     text = forecast.cost_of_resolving(c, (particles * steps / 7200.0, 3))

@@ -407,13 +407,12 @@ def against_lab(rows, vfolder) -> list[str]:
     lab = validation.runup(vfolder)
     table = []
     for r in sorted(rows, key=lambda r: r["H_over_D"]):
-        cot = 1.0 / np.tan(np.radians(r["beta_deg"]))
-        sel = ((np.abs(lab["slope_cot"] - cot) < 0.05) & (np.abs(lab["H_over_d"] - r["H_over_D"]) < 5e-4)
-               & (np.abs(lab["d_cm"] - 100.0 * r["depth_m"]) < 0.5))
-        if sel.any():
-            R_lab = float(lab["R_over_d"][sel].mean())
+        runs = validation.lab_runs(lab, r["H_over_D"], tol=5e-4, depth_m=r["depth_m"],
+                                   slope_cot=1.0 / np.tan(np.radians(r["beta_deg"])))
+        if runs.size:
+            R_lab = float(runs.mean())
             table.append([r["H_over_D"], r["depth_m"], r["spacing_m"], r["R_over_D"], r["paper_R_over_D"], R_lab,
-                          int(sel.sum()), _rel(r["R_over_D"], R_lab), _rel(r["paper_R_over_D"], R_lab)])
+                          runs.size, _rel(r["R_over_D"], R_lab), _rel(r["paper_R_over_D"], R_lab)])
     if not table:
         return []
     return ["", "Table 2's cases on the 1:19.85 beach are runs of Synolakis (1987): against the laboratory's R/d for "
@@ -677,7 +676,8 @@ def bp4(s: _Study, out: Path, vfolder) -> str:
     lh, lr = lab["H_over_d"][order], lab["R_over_d"][order]
     table = []
     for r in sorted(s.done, key=lambda r: r["H_over_D"]):
-        near = validation.lab_runup_at(vfolder, r["H_over_D"])
+        runs = validation.lab_runs(lab, r["H_over_D"])
+        near = float(runs.mean()) if runs.size else None
         interp = float(np.exp(np.interp(np.log(r["H_over_D"]), np.log(lh), np.log(lr))))
         table.append([r["H_over_D"], _h_over_dx(r), r["R_over_D"], r["R_over_D_rest"],
                       r["R_over_D_body"], near, interp, _rel(r["R_over_D"], near), _rel(r["R_over_D_rest"], near),

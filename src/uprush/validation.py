@@ -75,8 +75,13 @@ def profiles(folder: Path, H_over_d: float) -> dict | None:
             "note": note}
 
 
-def lab_runup_at(folder: Path, H_over_d: float, tol: float = 0.01) -> float | None:
-    """Mean lab R/d of the experiments within ``tol`` of H/d (None if none)."""
-    d = runup(folder)
-    sel = np.abs(d["H_over_d"] - H_over_d) <= tol * (1 + 1e-9)  # H/d 0.09 is within 0.01 of 0.1
-    return float(d["R_over_d"][sel].mean()) if sel.any() else None
+def lab_runs(lab: dict[str, np.ndarray], H_over_d: float, tol: float = 0.01, depth_m: float | None = None,
+             slope_cot: float | None = None) -> np.ndarray:
+    """R/d of the experiments of the run-up table ``lab`` (``runup``) within ``tol`` of H/d and, where given, within
+    0.5 cm of the depth and 0.05 of the slope's cot."""
+    sel = np.abs(lab["H_over_d"] - H_over_d) <= tol * (1 + 1e-9)  # H/d 0.09 is within 0.01 of 0.1
+    if depth_m is not None:
+        sel &= np.abs(lab["d_cm"] - 100.0 * depth_m) < 0.5
+    if slope_cot is not None:
+        sel &= np.abs(lab["slope_cot"] - slope_cot) < 0.05
+    return lab["R_over_d"][sel]

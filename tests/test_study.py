@@ -180,6 +180,62 @@ def test_a_skipped_case_states_the_spacing_that_resolves_it_and_its_cost():
     assert "on one worker" not in forecast.cost_of_resolving(c)
 
 
+def test_resolve_plans_each_unresolved_case_at_the_spacing_that_resolves_it(tmp_path):
+    """With ``resolve`` the parameter study skips nothing: its two 1:19.85 cases (H = 5.89 and 6.12 mm) are planned
+    at ``study.resolving``'s spacing, which ``case.check`` accepts and which is within a rounding unit of H, as the
+    very cases ``--set particles.spacing=...`` ran (the same keys: a store holding those runs finds them); every
+    other case keeps its key.  A store that was asked to resolve keeps asking."""
+    from uprush import case as case_mod
+
+    spec, where = study.load("parameter")
+    plain = study.plan(spec, 2, where)
+    fine = study.plan(study.with_resolve(spec, True, tmp_path / "new", 2), 2, where)
+    assert len(plain.skipped) == 2 and fine.skipped == []
+    refined = {p.label: p for p in fine.cases if p.refined}
+    assert set(refined) == {label for label, _ in plain.skipped}
+    assert {p.key for p in plain.cases} == {p.key for p in fine.cases if not p.refined}
+    for label, p in refined.items():
+        c = p.case
+        H = c.wave.height_ratio * c.tank.depth
+        assert not case_mod.check(c) and 0.0 <= H - c.particles.spacing <= 1e-5 * (1 + 1e-9)
+        assert p.paper["R_over_D"] > 0  # a numerical override: the paper's number still applies
+        by_set = study.plan(study.with_settings(spec, [f"particles.spacing={c.particles.spacing!r}"], where), 2, where)
+        assert p.key == next(q.key for q in by_set.cases if q.label == label)
+    study.claim(tmp_path / "s", study.with_resolve(spec, True, tmp_path / "s", 2), 2, where)
+    assert study.with_resolve(spec, False, tmp_path / "s", 2).resolve
+    assert not study.with_resolve(spec, False, tmp_path / "other", 2).resolve
+
+
+def test_resolve_runs_the_unresolved_case_in_the_same_store(tmp_path):
+    """A wave under one spacing (H = 18 mm at Δ = 20 mm) is skipped, with the spacing ``--resolve`` would run it
+    at; with ``--resolve`` it runs there, beside the case at the study's spacing, and its row, ``--status``, a
+    later run without the flag and the report all keep it."""
+    path = _study(tmp_path, [0.2, 0.09], name="tinyres")
+    proc = _run_study(path, tmp_path / "plain", "--forecast")
+    log, _ = proc.communicate(timeout=600)
+    assert proc.returncode == 0, log
+    assert "skipped  HD0.09 " in log and "resolving it (--resolve) takes particles.spacing = 0.018 m" in log
+    out = tmp_path / "s"
+    proc = _run_study(path, out, "--resolve", "--only", "HD0.09", "--report")
+    log, _ = proc.communicate(timeout=600)
+    assert proc.returncode == 0, log
+    assert "HD0.09: at particles.spacing = 0.018, the spacing that resolves it" in log and "skipped" not in log
+    import pandas as pd
+
+    df = pd.read_parquet(out / "table.parquet").set_index("label")
+    assert df.loc["HD0.09", "status"] == "done" and df.loc["HD0.09", "spacing_m"] == 0.018
+    assert bool(df.loc["HD0.09", "refined"]) and not bool(df.loc["HD0.2", "refined"])
+    assert df.loc["HD0.2", "status"] == "pending" and df.loc["HD0.2", "spacing_m"] == 0.02
+    summary = json.loads(next(out.glob("cases/*/summary.json")).read_text())
+    assert summary["resolved"]["h"] == pytest.approx(1.3 * 0.018)  # the run itself was at the finer spacing
+    res = CliRunner().invoke(app, ["study", "--status", str(out)])
+    assert res.exit_code == 0 and "1 done, 0 running, 0 failed, 1 pending" in res.output and "skipped" not in res.output
+    res = CliRunner().invoke(app, ["study", str(path), "--out", str(out), "--only", "HD0.09", "--no-progress"])
+    assert res.exit_code == 0 and "1 done already, 0 to run" in res.output, res.output
+    report = (out / "report" / "report.md").read_text()
+    assert "1 run at the spacing that resolves them, finer than the study's (--resolve): HD0.09 at Δ = 0.018 m" in report
+
+
 def test_forecast_schedule_threads_and_interrupted_cases(four, tmp_path):
     """The schedule hands durations out in the order given, each to the worker that frees first; the rate leaves
     out cases run with another thread count; an interrupted case needs what its checkpoint leaves."""

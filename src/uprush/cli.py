@@ -216,6 +216,9 @@ def study(
                                                "(particles.realisation, labels <label>_r<k>); the report gives their "
                                                "mean and spread; the store keeps the most ever asked in its table "
                                                "and report [default: the study's, 1 for the built-in ones]"),
+    resolve: bool = typer.Option(False, "--resolve", help="run each case the study's spacing cannot resolve (a "
+                                 "wave under one spacing) at the largest spacing that does, one per wave height, "
+                                 "in place of skipping it; kept in DIR/study.toml (--forecast says what it costs)"),
     progress: bool = typer.Option(True, help="show the study progress bar"),
     forecast: bool = typer.Option(False, "--forecast", help="print each chosen case's size and, timed by the "
                                   "finished cases of DIR, its wall time and the study's; run nothing"),
@@ -257,6 +260,7 @@ def study(
         spec = study_mod.with_settings(spec, settings or [], where)
         out = out or Path("runs") / "-".join([spec.name, f"{dim}d", *([study_mod.label(other)] if other else [])])
         spec, runs = study_mod.with_realisations(spec, realisations, out, dim)
+        spec = study_mod.with_resolve(spec, resolve, out, dim)
         plan = study_mod.plan(spec, dim, where)
         chosen = study_mod.select(plan, only or [], runs)  # a pattern that matches nothing fails before any work
         if forecast:

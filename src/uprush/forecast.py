@@ -62,7 +62,7 @@ def cost_of_resolving(c: case_mod.Case, calibration: tuple[float, int] | None = 
         return "a finer spacing does not mend it"
     dx, D = fine.particles.spacing, fine.tank.depth
     particles, steps = study_mod.estimated_size(fine)
-    text = (f"resolving it takes particles.spacing = {dx:.3g} m (D/Δ = {D / dx:.3g}, "
+    text = (f"resolving it (--resolve) takes particles.spacing = {dx:.3g} m (D/Δ = {D / dx:.3g}, "
             f"{c.particles.spacing / dx:.3g}x finer): about {_round(particles)} fluid particles x {_round(steps)} "
             f"steps = {particles * steps / 1e9:.3g} G particle-steps")
     if calibration:

@@ -130,8 +130,16 @@ class _Study:
     def status_line(self) -> str:
         n = {s: sum(r["status"] == s for r in self.rows) for s in ("done", "failed", "running", "pending")}
         return (f"{len(self.rows)} cases: {n['done']} done, {n['failed']} failed, {n['running']} unfinished, "
-                f"{n['pending']} not run; {len(self.plan.skipped)} skipped as unresolved. {self.physics()}"
+                f"{n['pending']} not run; {len(self.plan.skipped)} skipped as unresolved{self.refined()}. {self.physics()}"
                 + self.made_by() + self.reflected() + self.realisations() + self.failures())
+
+    def refined(self) -> str:
+        """', N run at the spacing that resolves them (...)' for the cases the study's ``resolve`` refined."""
+        fine = [r for r in self.rows if r.get("refined")]
+        if not fine:
+            return ""
+        return (f", {len(fine)} run at the spacing that resolves them, finer than the study's (--resolve): "
+                + ", ".join(f"{r['label']} at Δ = {r['spacing_m']:g} m" for r in fine))
 
     def failures(self) -> str:
         """Each failed run with its diagnosis, and the run-up it had reached when it stopped (not the case's: a

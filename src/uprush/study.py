@@ -54,7 +54,7 @@ from .runup import rest_referenced
 
 STUDY_FILE = "study.toml"
 TABLE_COLUMNS = [
-    "label", "group", "realisation", "key", "status", "dim", "H_over_D", "beta_deg", "depth_m", "spacing_m", "viscosity", "n_fluid", "n_wall",
+    "label", "group", "realisation", "refined", "key", "status", "dim", "H_over_D", "beta_deg", "depth_m", "spacing_m", "viscosity", "n_fluid", "n_wall",
     "R_over_D", "t_runup_s", "R_over_D_rest", "R_over_D_body", "shoreline_rest_offset_m", "runup_law_R_over_D", "u_max", "t_u_max_s", "omega_max", "t_omega_max_s", "breaking",
     "t_break_s", "x_break_m", "break_strips_overturned", "break_strips_total", "wall_reflections", "steps", "sim_time_s", "wall_s", "wall_s_per_sim_s", "particle_steps_per_s", "error",
     "uprush_version", "uprush_commit",
@@ -85,6 +85,9 @@ class StudySpec(_Strict):
     case: list[StudyCase] = Field(default_factory=list)
     realisations: int = Field(1, ge=1, le=100, description="runs of every case, realisation 0 (the lattice as "
                               "built) and 1, 2, ... (particles.realisation): the report gives their mean and spread")
+    resolve: bool = Field(False, description="run a case the study's spacing cannot resolve (case.check: a wave "
+                          "under one spacing, say) at the largest spacing that resolves it (study.resolving), in "
+                          "place of skipping it")
 
 
 class StudyError(ValueError):
@@ -101,6 +104,7 @@ class PlannedCase:
     case: case_mod.Case
     paper: dict = field(default_factory=dict)
     group: str = ""  #: the label of the case whose realisation this is (its own label for realisation 0)
+    refined: bool = False  #: run at the spacing that resolves it (``resolving``), not at the study's
 
     def __post_init__(self):
         self.group = self.group or self.label
@@ -223,15 +227,26 @@ def with_realisations(spec: StudySpec, n: int | None, out: Path, dim: int) -> tu
     without ``--realisations`` keeps them in its table; it runs ``n`` of each case (default: the study's own).
     """
     run = n or spec.realisations
-    stored = 1
-    if (Path(out) / STUDY_FILE).exists():
-        try:
-            old, old_dim = read_study_file(out)
-            if old.name == spec.name and old_dim == dim:
-                stored = old.realisations
-        except (ValueError, KeyError, OSError):
-            pass  # not a study of this uprush: ``check_store`` says so
-    return spec.model_copy(update={"realisations": max(run, stored)}), run
+    old = _stored(out, spec, dim)
+    return spec.model_copy(update={"realisations": max(run, old.realisations if old else 1)}), run
+
+
+def with_resolve(spec: StudySpec, resolve: bool, out: Path, dim: int) -> StudySpec:
+    """The study that resolves its unresolved cases (``StudySpec.resolve``) if it, ``resolve`` (``--resolve``) or
+    the store at ``out`` asks for it: a store that ran them keeps them in its plan, its table and its report."""
+    old = _stored(out, spec, dim)
+    return spec.model_copy(update={"resolve": spec.resolve or resolve or bool(old and old.resolve)})
+
+
+def _stored(out: Path, spec: StudySpec, dim: int) -> StudySpec | None:
+    """The study as the store at ``out`` holds it, if that is ``spec``'s study in ``dim`` dimensions."""
+    if not (Path(out) / STUDY_FILE).exists():
+        return None
+    try:
+        old, old_dim = read_study_file(out)
+    except (ValueError, KeyError, OSError):
+        return None  # not a study of this uprush: ``check_store`` says so
+    return old if old.name == spec.name and old_dim == dim else None
 
 
 def label(settings: dict) -> str:
@@ -259,7 +274,8 @@ def plan(spec: StudySpec, dim: int = 2, where: Path | None = None) -> Plan:
 
     Invalid fields raise ``StudyError`` (listing every problem); a case whose physics the
     resolution cannot carry (``case.check``: e.g. a wave height under one spacing) is
-    skipped with the reason, so a study can list the paper's cases and say which it ran.
+    skipped with the reason, so a study can list the paper's cases and say which it ran;
+    with ``spec.resolve`` it is run at the spacing that resolves it (``resolving``), if any.
     """
     base = _base(spec, where)
     common = {**spec.set, "dim": dim, **(spec.dim2 if dim == 2 else spec.dim3)}
@@ -278,7 +294,10 @@ def plan(spec: StudySpec, dim: int = 2, where: Path | None = None) -> Plan:
                 problems += [f"case {case_label}: {p}" for p in err.problems]
                 continue
             unresolved = case_mod.check(c)
-            if unresolved:
+            fine = resolving(c) if unresolved and spec.resolve else None
+            if fine is not None:
+                planned.append(PlannedCase(case_label, fine, dict(entry.paper), refined=True))
+            elif unresolved:
                 skipped.append((case_label, "; ".join(unresolved)))
                 refused[case_label] = c
             else:
@@ -299,7 +318,8 @@ def realisations(p: PlannedCase, n: int) -> list[PlannedCase]:
     if n == 1 or p.realisation:
         return [p]
     return [p] + [PlannedCase(f"{p.label}_r{k}", p.case.model_copy(update={
-        "particles": p.case.particles.model_copy(update={"realisation": k})}), dict(p.paper), group=p.label)
+        "particles": p.case.particles.model_copy(update={"realisation": k})}), dict(p.paper), group=p.label,
+        refined=p.refined)
         for k in range(1, n)]
 
 
@@ -387,6 +407,12 @@ def resolving(c: case_mod.Case) -> case_mod.Case | None:
     return None if case_mod.check(fine) else fine
 
 
+def resolve_hint(plan_: Plan, label: str) -> str:
+    """'; --resolve runs it at ...' for a case ``plan_`` skipped that a finer spacing resolves ('' if none does)."""
+    fine = resolving(plan_.unresolved[label])
+    return f"; --resolve runs it at particles.spacing = {fine.particles.spacing:g}" if fine is not None else ""
+
+
 def estimated_cost(c: case_mod.Case) -> float:
     """Particle-steps a case will take, roughly (``estimated_size``).  A study starts its costliest cases
     first, so the last case to finish is not the largest one started last; ``forecast`` turns it into wall time."""
@@ -458,7 +484,8 @@ def read_study_file(out: Path) -> tuple[StudySpec, int]:
 def row(p: PlannedCase, d: Path) -> dict:
     """One table row: the varied parameters, the paper's numbers and the summary."""
     c = p.case
-    r = {"label": p.label, "group": p.group, "realisation": p.realisation, "key": p.key, "status": case_status(d),
+    r = {"label": p.label, "group": p.group, "realisation": p.realisation, "refined": p.refined, "key": p.key,
+         "status": case_status(d),
          "dim": c.dim, "H_over_D": c.wave.height_ratio,
          "beta_deg": c.tank.beach_angle_deg, "depth_m": c.tank.depth, "spacing_m": c.particles.spacing,
          "viscosity": c.physics.viscosity}

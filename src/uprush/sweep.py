@@ -150,7 +150,11 @@ def run(out: Path, plan: study_mod.Plan, opts: ClusterOptions, checkpoint_every:
     out = Path(out)
     planned = plan.cases
     for label, why in plan.skipped:
-        log(f"  skipped {label}: {why}")
+        log(f"  skipped {label}: {why}{study_mod.resolve_hint(plan, label)}")
+    for p in planned:
+        if p.refined and p.realisation == 0:
+            log(f"  {p.label}: at particles.spacing = {p.case.particles.spacing:g}, the spacing that resolves it "
+                "(the study's resolve)")
     chosen = study_mod.select(plan, list(only), realisations)
     todo = study_mod.longest_first([p for p in chosen if study_mod.case_status(study_mod.case_dir(out, p)) != "done"])
     picked = f", {len(chosen)} chosen by --only" if only else ""
@@ -256,7 +260,7 @@ def status_lines(out: Path) -> list[str]:
         elif r["status"] == "running":
             extra = _checkpoint_time(study_mod.case_dir(out, next(q for q in planned if q.key == r["key"])))
         lines.append(f"  {r['status']:8s} {r['label']:28s} {extra}")
-    lines += [f"  skipped  {label:28s} {why}" for label, why in plan.skipped]
+    lines += [f"  skipped  {label:28s} {why}{study_mod.resolve_hint(plan, label)}" for label, why in plan.skipped]
     return lines
 
 

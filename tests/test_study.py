@@ -544,6 +544,32 @@ def test_set_of_the_experiment_drops_the_papers_numbers(tmp_path):
         study.with_settings(bp4, ["tank.beach_angle_deg=5"])
 
 
+def test_a_set_that_would_take_finished_cases_out_of_a_store_is_refused(four, tmp_path):
+    """A store's finished cases stay in its plan: the same study with another override for every case (the
+    spacing, here) plans other cases, and is refused while the store holds a finished case it would drop,
+    naming the override's old and new values; an override no case has finished under yet, the store's own
+    values, a study file with a case added and ``--resolve`` are accepted."""
+    spec, where = study.load(four)
+    out = tmp_path / "s"
+    study.claim(out, spec, 2, where)
+    finer = study.with_settings(spec, ["particles.spacing=0.01"])
+    study.check_store(out, finer, 2, where)  # nothing finished yet: nothing to lose
+    p = study.plan(spec, 2, where).cases[0]
+    d = study.case_dir(out, p)
+    d.mkdir(parents=True)
+    (d / "summary.json").write_text(json.dumps({"status": "completed"}))
+    with pytest.raises(study.StudyError, match=r"holds 1 finished case\(s\) of this study run with particles.spacing "
+                       r"= the case default \(HD0.2\); with particles.spacing = 0.01 it plans other cases"):
+        study.check_store(out, finer, 2, where)
+    study.claim(out, spec, 2, where)  # the store's own values
+    more = spec.model_copy(update={"case": [*spec.case, study.StudyCase(set={"wave.height_ratio": 0.15})]})
+    study.claim(out, more, 2, where)
+    study.claim(out, study.with_resolve(more, True, out, 2), 2, where)
+    res = CliRunner().invoke(app, ["study", str(four), "--out", str(out), "--set", "particles.spacing=0.01",
+                                   "--forecast"])
+    assert res.exit_code == 2 and "choose another directory" in res.output
+
+
 def test_set_of_a_varied_key_is_refused():
     """--set of a key the study varies (the convergence grid's spacing, the parameter cases' H/D) would run
     every case with one value under labels naming others: refused, naming the key."""

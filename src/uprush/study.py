@@ -435,7 +435,8 @@ def case_status(d: Path) -> str:
 
 def check_store(out: Path, spec: StudySpec, dim: int, where: Path | None = None):
     """Raise ``StudyError`` if ``out`` holds another study (name or dimension), the same study for another
-    experiment (``--set`` of ``EXPERIMENT_KEYS``), or files that are no study."""
+    experiment (``--set`` of ``EXPERIMENT_KEYS``), the same study with other overrides for every case (``--set``
+    of the spacing, say) that would take finished cases out of its plan (``_dropped``), or files that are no study."""
     out = Path(out)
     if (out / STUDY_FILE).exists():
         old, old_dim = read_study_file(out)
@@ -446,8 +447,31 @@ def check_store(out: Path, spec: StudySpec, dim: int, where: Path | None = None)
         if was != now:
             raise StudyError([f"--out {out}: holds the study {spec.name!r} for {label(was)}, not for {label(now)} "
                               f"(--set); choose another directory"])
+        before, after = _common(old, dim), _common(spec, dim)
+        changed = sorted(k for k in set(before) | set(after) if before.get(k, "(the case's)") != after.get(k, "(the case's)"))
+        dropped = _dropped(out, old, spec, dim, where) if changed else []
+        if dropped:
+            def values(overrides):
+                return ", ".join(f"{k} = {overrides.get(k, 'the case default')}" for k in changed)
+            raise StudyError([f"--out {out}: holds {len(dropped)} finished case(s) of this study run with "
+                              f"{values(before)} ({', '.join(dropped[:3])}{', ...' if len(dropped) > 3 else ''}); "
+                              f"with {values(after)} it plans other cases, and those would leave its table and "
+                              f"report: choose another directory, or --set the store's values (--resolve runs a "
+                              f"case the spacing cannot resolve at a finer one in the same store)"])
     elif out.exists() and any(out.iterdir()):
         raise StudyError([f"--out {out}: is not empty and holds no uprush study; choose another directory"])
+
+
+def _common(spec: StudySpec, dim: int) -> dict[str, Any]:
+    """The overrides ``spec`` gives every case in ``dim`` dimensions (its [set] and [dim2] or [dim3])."""
+    return {**spec.set, **(spec.dim2 if dim == 2 else spec.dim3)}
+
+
+def _dropped(out: Path, old: StudySpec, new: StudySpec, dim: int, where: Path | None) -> list[str]:
+    """The labels of the store's finished cases (planned by ``old``) that ``new`` does not plan."""
+    keys = {p.key for p in plan(new, dim, where).cases}
+    return [p.label for p in plan(old, dim, out).cases
+            if p.key not in keys and case_status(case_dir(out, p)) == "done"]
 
 
 def claim(out: Path, spec: StudySpec, dim: int, where: Path | None = None):

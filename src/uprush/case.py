@@ -15,7 +15,7 @@ from dataclasses import asdict, dataclass
 from importlib import resources
 from pathlib import Path
 from types import SimpleNamespace
-from typing import Literal, Optional
+from typing import Any, Literal, Optional
 
 import tomli_w
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
@@ -331,22 +331,35 @@ def parse_value(text: str):
 
 def apply_overrides(case: Case, settings: list[str]) -> Case:
     """Apply ``section.key=value`` overrides (values in TOML syntax, bare strings allowed)."""
-    data = case.model_dump(mode="json", exclude_none=True)
-    problems = []
+    values, problems = {}, []
     for item in settings:
         if "=" not in item:
             problems.append(f"--set {item!r}: expected key=value, e.g. wave.height_ratio=0.2")
             continue
         key, text = item.split("=", 1)
-        parts = key.strip().split(".")
+        values[key.strip()] = parse_value(text.strip())
+    if problems:
+        raise CaseError(problems)
+    return with_values(case, values)
+
+
+def with_values(case: Case, values: dict[str, Any], name: str | None = None) -> Case:
+    """The case with ``values`` ({'section.key': value}) written over its fields (and ``name``, if given),
+    validated again: ``CaseError`` names each field that is not one."""
+    data = case.model_dump(mode="json", exclude_none=True)
+    if name is not None:
+        data["name"] = name
+    problems = []
+    for key, value in values.items():
+        *sections, last = key.split(".")
         node = data
-        for p in parts[:-1]:
-            node = node.setdefault(p, {})
+        for s in sections:
+            node = node.setdefault(s, {})
             if not isinstance(node, dict):
-                problems.append(f"--set {key}: {p} is not a section")
+                problems.append(f"--set {key}: {s} is not a section")
                 break
         else:
-            node[parts[-1]] = parse_value(text.strip())
+            node[last] = value
     if problems:
         raise CaseError(problems)
     return from_dict(data)

@@ -324,15 +324,7 @@ def realisations(p: PlannedCase, n: int) -> list[PlannedCase]:
 
 
 def _override(base: case_mod.Case, settings: dict, name: str) -> case_mod.Case:
-    data = base.model_dump(mode="json", exclude_none=True)
-    data["name"] = re.sub(r"[^A-Za-z0-9_.-]", "", name)
-    for key, value in settings.items():
-        node = data
-        *sections, last = key.split(".")
-        for s in sections:
-            node = node.setdefault(s, {})
-        node[last] = value
-    return case_mod.from_dict(data)
+    return case_mod.with_values(base, settings, re.sub(r"[^A-Za-z0-9_.-]", "", name))
 
 
 # -- the results store ---------------------------------------------------------

@@ -23,7 +23,8 @@ z -> 0), so with the bare hydrostatic K the strongest push a wall can give is
 barely more than the hydrostatic load, and the start-up transient at the
 sawtooth steps where lattice rows end on a mild beach drove particles through it
 (the 1:19.85 beach at d/dx = 20-30, and the D/dx = 20 beach toe).  Twice the
-hydrostatic K holds them; the bottom layer then settles slightly above dx/2.
+hydrostatic K holds them; the bottom layer then settles 0.82 dx above the wall
+particles (``equilibrium_gap`` at h = 1.3 dx and two wall particles per spacing).
 
 A moving flow loads a wall with its stagnation pressure rho u^2 / 2 on top of the
 hydrostatic rho g D, and the hydrostatic K alone let breaking jets and backwash
@@ -37,7 +38,7 @@ continuum limit its normal force is ~ z ln(h^2 / z^2), which peaks near z = dx/2
 and vanishes at the sheet, so the hydrostatic equilibrium sits at the top of the
 force curve and the start-up compression at the beach pushed particles through
 (3-D, dx <= 0.025 m; a denser sheet does not help).  The 3-D default factor is
-therefore 3, which holds that start-up with the bottom layer ~0.8 dx above the bed.
+therefore 3, which holds that start-up with the bottom layer 1.05 dx above the sheet.
 Any K above the hydrostatic value holds the bottom layer further off than dx/2
 (``equilibrium_gap``); the tank lays the wall particles that much less dx/2 outside
 the nominal walls, so the settled water fills the nominal tank.

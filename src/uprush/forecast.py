@@ -124,7 +124,7 @@ class Forecast:
             out.append(f"  {r['status']:8s} {p.label:28s} Δ = {p.case.particles.spacing:<7g} {particles:9.3g} fluid  "
                        f"{steps:8.3g} steps  {particles * steps / 1e9:8.3g} G particle-steps  {wall}")
         out += [f"  skipped  {label:28s} {why}; {cost_of_resolving(self.unresolved[label], self.calibration)}"
-                for label, why in self.skipped]  # as ``sweep.status_lines``, with the cost
+                for label, why in self.skipped]  # as ``sweep.status_lines``, with the wall time
         if not self.calibration:
             return out + [f"  no finished case in {self.out} (with this thread count) to time a particle-step on "
                           "this machine by: run one small case first (--only LABEL), then ask again"]

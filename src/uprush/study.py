@@ -399,12 +399,6 @@ def resolving(c: case_mod.Case) -> case_mod.Case | None:
     return None if case_mod.check(fine) else fine
 
 
-def resolve_hint(plan_: Plan, label: str) -> str:
-    """'; --resolve runs it at ...' for a case ``plan_`` skipped that a finer spacing resolves ('' if none does)."""
-    fine = resolving(plan_.unresolved[label])
-    return f"; --resolve runs it at particles.spacing = {fine.particles.spacing:g}" if fine is not None else ""
-
-
 def estimated_cost(c: case_mod.Case) -> float:
     """Particle-steps a case will take, roughly (``estimated_size``).  A study starts its costliest cases
     first, so the last case to finish is not the largest one started last; ``forecast`` turns it into wall time."""
@@ -440,7 +434,7 @@ def check_store(out: Path, spec: StudySpec, dim: int, where: Path | None = None)
             raise StudyError([f"--out {out}: holds the study {spec.name!r} for {label(was)}, not for {label(now)} "
                               f"(--set); choose another directory"])
         before, after = _common(old, dim), _common(spec, dim)
-        changed = sorted(k for k in set(before) | set(after) if before.get(k, "(the case's)") != after.get(k, "(the case's)"))
+        changed = sorted(k for k in set(before) | set(after) if before.get(k) != after.get(k))
         dropped = _dropped(out, old, spec, dim, where) if changed else []
         if dropped:
             def values(overrides):

@@ -150,7 +150,7 @@ def run(out: Path, plan: study_mod.Plan, opts: ClusterOptions, checkpoint_every:
     out = Path(out)
     planned = plan.cases
     for label, why in plan.skipped:
-        log(f"  skipped {label}: {why}{study_mod.resolve_hint(plan, label)}")
+        log(f"  skipped {label}: {why}; {forecast.cost_of_resolving(plan.unresolved[label])}")
     for p in planned:
         if p.refined and p.realisation == 0:
             log(f"  {p.label}: at particles.spacing = {p.case.particles.spacing:g}, the spacing that resolves it "
@@ -260,7 +260,8 @@ def status_lines(out: Path) -> list[str]:
         elif r["status"] == "running":
             extra = _checkpoint_time(study_mod.case_dir(out, next(q for q in planned if q.key == r["key"])))
         lines.append(f"  {r['status']:8s} {r['label']:28s} {extra}")
-    lines += [f"  skipped  {label:28s} {why}{study_mod.resolve_hint(plan, label)}" for label, why in plan.skipped]
+    lines += [f"  skipped  {label:28s} {why}; {forecast.cost_of_resolving(plan.unresolved[label])}"
+              for label, why in plan.skipped]
     return lines
 
 

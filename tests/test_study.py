@@ -689,7 +689,8 @@ def test_1985_cases_are_set_against_the_laboratorys_own_runs():
 
 def test_2d_against_3d_pairs_the_cases_both_studies_finished():
     """The report sets each case that a 2-D and a 3-D study of one kind both finished with the same physics side
-    by side (3-D vs 2-D and each vs the paper, in % of the reference), and puts the finest 3-D level against the
+    by side (3-D vs 2-D, above D and from each run's settled shoreline, and each vs the paper, in % of the
+    reference), and puts the finest 3-D level against the
     2-D Richardson limit; a case whose physics differs (here: the wall model) is left out."""
     from types import SimpleNamespace as NS
 
@@ -703,12 +704,12 @@ def test_2d_against_3d_pairs_the_cases_both_studies_finished():
                                                              *overrides]) for r in rows}
         return NS(spec=NS(kind=kind), dim=dim, done=rows, case_of=lambda r: NS(case=cases[r["label"]]))
 
-    def row(label, dx, rd, paper=None, breaking="none"):
-        return dict(label=label, spacing_m=dx, R_over_D=rd, paper_R_over_D=paper, breaking=breaking)
+    def row(label, dx, rd, paper=None, breaking="none", rest=None):
+        return dict(label=label, spacing_m=dx, R_over_D=rd, paper_R_over_D=paper, breaking=breaking, R_over_D_rest=rest)
 
     # 2-D levels on R/D = 0.29 - 0.5 dx^2 (order 2), so the Richardson limit is 0.29
-    conv2 = study_of("convergence", 2, [row(f"dx{dx:g}", dx, 0.29 - 0.5 * dx**2) for dx in (0.03, 0.02, 0.01)])
-    conv3 = study_of("convergence", 3, [row("dx0.03", 0.03, 0.3, 0.25), row("dx0.02", 0.02, 0.2784, 0.32)])
+    conv2 = study_of("convergence", 2, [row(f"dx{dx:g}", dx, 0.29 - 0.5 * dx**2, rest=0.25) for dx in (0.03, 0.02, 0.01)])
+    conv3 = study_of("convergence", 3, [row("dx0.03", 0.03, 0.3, 0.25), row("dx0.02", 0.02, 0.2784, 0.32, rest=0.2)])
     par2 = study_of("parameter", 2, [row("HD0.65", 0.02, 1.8, breaking="washback"), row("HD0.3", 0.02, 0.75)])
     par3 = study_of("parameter", 3, [row("HD0.65", 0.03, 1.98, breaking="runup")])
     adami3 = study_of("parameter", 3, [row("HD0.3", 0.03, 0.8)], ['physics.walls="adami"'])
@@ -717,9 +718,9 @@ def test_2d_against_3d_pairs_the_cases_both_studies_finished():
     assert limit[0] == pytest.approx(0.29, rel=1e-9) and limit[1]["label"] == "dx0.02"
     md = "\n".join(report.dimensions(pairs, limit))
     line = next(ln for ln in md.splitlines() if ln.startswith("| dx0.02 "))
-    # 2-D 0.2898; 3-D 0.2784: -3.934 % of it; paper 0.32: 2-D -9.438 %, 3-D -13 %
-    assert "| 0.2898 | 0.02 | 0.2784 | -3.934 | 0.32 | -9.438 | -13 | none / none |" in line
-    assert "| HD0.65 | 0.02 | 1.8 | 0.03 | 1.98 | 10 | – | – | – | washback / runup |" in md
+    # 2-D 0.2898; 3-D 0.2784: -3.934 % of it; from rest 0.25 and 0.2: -20 %; paper 0.32: 2-D -9.438 %, 3-D -13 %
+    assert "| 0.2898 | 0.02 | 0.2784 | -3.934 | 0.25 | 0.2 | -20 | 0.32 | -9.438 | -13 | none / none |" in line
+    assert "| HD0.65 | 0.02 | 1.8 | 0.03 | 1.98 | 10 | – | – | – | – | – | – | washback / runup |" in md
     assert "R/D(Δ → 0) = 0.2900" in md and "(Δ = 0.02 m, R/D 0.2784) is -4.00 % from it" in md
     assert report.dimensions(*report._dimension_pairs([conv2, par2])) == []  # no 3-D study: no section
 

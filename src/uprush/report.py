@@ -771,16 +771,21 @@ def dimensions(pairs, limit=None) -> list[str]:
     if not pairs:
         return []
     table = [[r3["label"], r2["spacing_m"], r2["R_over_D"], r3["spacing_m"], r3["R_over_D"],
-              _rel(r3["R_over_D"], r2["R_over_D"]), r3.get("paper_R_over_D"), _rel(r2["R_over_D"], r3.get("paper_R_over_D")),
-              _rel(r3["R_over_D"], r3.get("paper_R_over_D")), f"{r2['breaking']} / {r3['breaking']}"] for r2, r3 in pairs]
+              _rel(r3["R_over_D"], r2["R_over_D"]), r2.get("R_over_D_rest"), r3.get("R_over_D_rest"),
+              _rel(r3.get("R_over_D_rest"), r2.get("R_over_D_rest")), r3.get("paper_R_over_D"),
+              _rel(r2["R_over_D"], r3.get("paper_R_over_D")), _rel(r3["R_over_D"], r3.get("paper_R_over_D")),
+              f"{r2['breaking']} / {r3['breaking']}"] for r2, r3 in pairs]
     md = ["## 2-D against 3-D", "",
           "The cases that a 2-D and a 3-D study of the same kind both finished, with the same physics but for the "
           "dimension, the particle spacing and the tank width. The side walls act on the flow only through the "
           "laminar viscosity (Monaghan-Kajtar walls are frictionless), so a plane wave in the 3-D tank is the 2-D "
           "wave: the difference of the two is a discretisation error (of Δ where the two differ, and of the third "
-          "dimension), not physics; the paper's values are 3-D.", "",
-          _md_table(["case", "Δ 2-D (m)", "R/D 2-D", "Δ 3-D (m)", "R/D 3-D", "3-D vs 2-D %", "paper R/D",
-                     "2-D vs paper %", "3-D vs paper %", "breaking 2-D / 3-D"], table)]
+          "dimension), not physics; the paper's values are 3-D. 'From rest' counts each run-up from the run's own "
+          "settled shoreline: where the 3-D run gains on the 2-D one above D but not from rest, its gain is a higher "
+          "settled shoreline, not a wave that climbs further.", "",
+          _md_table(["case", "Δ 2-D (m)", "R/D 2-D", "Δ 3-D (m)", "R/D 3-D", "3-D vs 2-D %", "from rest 2-D",
+                     "from rest 3-D", "3-D vs 2-D from rest %", "paper R/D", "2-D vs paper %", "3-D vs paper %",
+                     "breaking 2-D / 3-D"], table)]
     if limit:
         value, finest = limit
         md += ["", f"The 2-D convergence study extrapolates to R/D(Δ → 0) = {value:.4f} (Richardson); the finest 3-D "

@@ -13,18 +13,17 @@ import copy, hashlib, sys
 from uprush import case
 from uprush.model import Model
 from conftest import TINY
-def run(**changes):
+def run(values=None):
     tiny = copy.deepcopy(TINY)
     tiny["wave"]["settle_time"] = 0.0  # the paddle moves at once: velocity gradients from the first step
-    for section, values in changes.items():
-        tiny.setdefault(section, {}).update(values)
-    m = Model(case.from_dict(tiny))
+    c = case.from_dict(tiny)
+    m = Model(case.with_values(c, values) if values else c)
     for _ in range(30):
         m.step(m.stable_dt())
     return hashlib.md5(m.pos.tobytes() + m.vel.tobytes() + m.rho.tobytes()).hexdigest()
 if "--after-another" in sys.argv:  # another tank, wave and viscosity first, in the same process
-    run(tank={"beach_angle_deg": 10.0}, wave={"height_ratio": 0.3}, particles={"spacing": 0.015},
-        physics={"viscosity": "laminar"})
+    run({"tank.beach_angle_deg": 10.0, "wave.height_ratio": 0.3, "particles.spacing": 0.015,
+         "physics.viscosity": "laminar"})
 print(run())
 """
 

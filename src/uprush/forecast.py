@@ -71,6 +71,11 @@ def cost_of_resolving(c: case_mod.Case, calibration: tuple[float, int] | None = 
     return text
 
 
+def skipped_line(label: str, why: str, c: case_mod.Case, calibration: tuple[float, int] | None = None) -> str:
+    """A skipped case's line in ``--forecast`` and ``--status``: why, and what resolving it takes."""
+    return f"  skipped  {label:28s} {why}; {cost_of_resolving(c, calibration)}"
+
+
 def _left(out: Path, p: study_mod.PlannedCase, status: str) -> float:
     """The fraction of a case still to run: 1, or what its checkpoint leaves of an interrupted one."""
     if status != "running":
@@ -123,8 +128,7 @@ class Forecast:
                 wall = _hours(s) + (" left" if r["status"] == "running" and s is not None else "")
             out.append(f"  {r['status']:8s} {p.label:28s} Δ = {p.case.particles.spacing:<7g} {particles:9.3g} fluid  "
                        f"{steps:8.3g} steps  {particles * steps / 1e9:8.3g} G particle-steps  {wall}")
-        out += [f"  skipped  {label:28s} {why}; {cost_of_resolving(self.unresolved[label], self.calibration)}"
-                for label, why in self.skipped]  # as ``sweep.status_lines``, with the wall time
+        out += [skipped_line(label, why, self.unresolved[label], self.calibration) for label, why in self.skipped]
         if not self.calibration:
             return out + [f"  no finished case in {self.out} (with this thread count) to time a particle-step on "
                           "this machine by: run one small case first (--only LABEL), then ask again"]

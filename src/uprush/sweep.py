@@ -260,8 +260,7 @@ def status_lines(out: Path) -> list[str]:
         elif r["status"] == "running":
             extra = _checkpoint_time(study_mod.case_dir(out, next(q for q in planned if q.key == r["key"])))
         lines.append(f"  {r['status']:8s} {r['label']:28s} {extra}")
-    lines += [f"  skipped  {label:28s} {why}; {forecast.cost_of_resolving(plan.unresolved[label])}"
-              for label, why in plan.skipped]
+    lines += [forecast.skipped_line(label, why, plan.unresolved[label]) for label, why in plan.skipped]
     return lines
 
 

@@ -9,7 +9,7 @@ from conftest import sorted_pairs
 from uprush import pair_sums
 from uprush import params as P
 from uprush.density_diffusion import tait_root_minus_one
-from uprush.forces import build_rates
+from uprush.forces import VISCOSITY, build_rates
 from uprush.kernels import wendland_alpha
 
 DX, H = 0.02, 0.026
@@ -105,3 +105,25 @@ def test_internal_forces_cancel(dim, diffusion, rates_of):
     _, acc, _ = _rates(rates_of[diffusion], _cloud(dim), 2)
     internal = acc - [0.0, 0.0, GZ]
     assert np.abs(internal.sum(axis=0)).max() < 1e-12 * np.abs(internal).sum()
+
+
+@pytest.mark.parametrize("model", ["artificial", "laminar", "sps"])
+def test_viscous_terms_are_odd_in_the_pair(model):
+    """term(j, i) = -term(i, j) for two particles of one mass (the rate loop gives j minus i's term), to 1e-15 of
+    the term, for approaching pairs (where the artificial viscosity acts), receding ones and random stresses."""
+    term = VISCOSITY[model]
+    rng = np.random.default_rng(7)
+    prm = P.pack(h=H, alpha=wendland_alpha(3, H), mass=M, wall_mass=M, nu=NU, gz=GZ, c0=C0, rho0=1000.0,
+                 alpha_av=0.05, delta=DELTA, tait_b=B)
+    tau = 1e-6 * rng.standard_normal((2, 6))
+    for _ in range(50):
+        r = rng.standard_normal(3)
+        r *= rng.uniform(0.1, 1.9) * H / np.sqrt(r @ r)  # inside the support 2h
+        v = rng.uniform(-0.5, 0.5, 3)
+        r2 = float(r @ r)
+        F = -5.0 * prm[P.ALPHA] * (1.0 - 0.5 * np.sqrt(r2) / H) ** 3 / H**2
+        rho_i, rho_j = 1000.0 * (1.0 + 0.01 * rng.standard_normal(2))
+        a_ij = np.array(term(0, 1, *r, r2, F, *v, rho_i, rho_j, M, tau, prm))
+        a_ji = np.array(term(1, 0, *-r, r2, F, *-v, rho_j, rho_i, M, tau, prm))
+        assert np.abs(a_ij).max() > 0 or (model == "artificial" and r @ v >= 0)
+        np.testing.assert_allclose(a_ji, -a_ij, rtol=0, atol=1e-15 * np.abs(a_ij).max())

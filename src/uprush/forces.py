@@ -60,7 +60,8 @@ def build_rates(model: str, diffusion: str | None, walls: str = "monaghan-kajtar
     (fluid neighbours within 2h) for the fluid particles, given the fluid and wall
     arrays, the pairs j > i of the fluid-fluid Verlet list (``idx[nhalf[i]:nend[i]]``,
     ``neighbours.half_start``: each fluid pair is evaluated once, ``pair_sums``, into the
-    per-chunk buffer ``buf``) and the fluid-wall list (``widx[wfirst[i]:wend[i]]``,
+    per-chunk buffer ``buf``; j gets minus i's pressure and viscous terms, the fluid particles having
+    one mass) and the fluid-wall list (``widx[wfirst[i]:wend[i]]``,
     ``neighbours.neighbour_list``);
     ``pr`` is p/rho^2 of the fluid, ``wpr`` and ``wrho`` p/rho^2 and rho of the wall particles (read by the
     Adami wall only: its pressure force, continuity and density-diffusion terms).
@@ -116,10 +117,9 @@ def build_rates(model: str, diffusion: str | None, walls: str = "monaghan-kajtar
                         az += sp * dz + vz
                         count += 1.0
                         b[j, 0] += m * F * vr + diff(r2, -dz, F, rhoj, rhoi, m, prm)
-                        vx, vy, vz = visc(j, i, -dx, -dy, -dz, r2, F, -dvx, -dvy, -dvz, rhoj, rhoi, m, tau, prm)
-                        b[j, 1] += vx - sp * dx
-                        b[j, 2] += vy - sp * dy
-                        b[j, 3] += vz - sp * dz
+                        b[j, 1] -= vx + sp * dx  # the viscous term is odd in the pair (``viscosity``)
+                        b[j, 2] -= vy + sp * dy
+                        b[j, 3] -= vz + sp * dz
                         b[j, 4] += 1.0
                     for q in range(wfirst[i], wend[i]):
                         k = widx[q]

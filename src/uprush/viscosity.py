@@ -7,6 +7,11 @@ any of them (see ``forces.build_rates``):
 
 with r_ij = (dx, dy, dz) = r_i - r_j, v_ij = (dvx, dvy, dvz) = v_i - v_j and
 grad_i W_ij = F r_ij.  ``tau`` holds tau/rho^2 per particle (SPS only).
+
+Each term is a coefficient even in the pair (built from F, r_ij^2, v_ij . r_ij, rho_i + rho_j,
+tau_i + tau_j) times r_ij or v_ij, so between two particles of one mass it is odd in the pair:
+term(j, i) = -term(i, j), Newton's third law.  The fluid rate loop evaluates a pair once and gives j
+minus i's term (``forces``; test ``test_viscous_terms_are_odd_in_the_pair``): a new term must keep that.
 """
 
 import numba as nb

@@ -10,7 +10,7 @@ from uprush import pair_sums
 from uprush import params as P
 from uprush.density_diffusion import tait_root_minus_one
 from uprush.forces import VISCOSITY, build_rates
-from uprush.kernels import wendland_alpha
+from uprush.kernels import wendland_alpha, wendland_f
 
 DX, H = 0.02, 0.026
 M, NU, GZ = 1000.0 * DX**3, 1e-3, -9.81
@@ -121,7 +121,7 @@ def test_viscous_terms_are_odd_in_the_pair(model):
         r *= rng.uniform(0.1, 1.9) * H / np.sqrt(r @ r)  # inside the support 2h
         v = rng.uniform(-0.5, 0.5, 3)
         r2 = float(r @ r)
-        F = -5.0 * prm[P.ALPHA] * (1.0 - 0.5 * np.sqrt(r2) / H) ** 3 / H**2
+        F = wendland_f(np.sqrt(r2), H, prm[P.ALPHA])
         rho_i, rho_j = 1000.0 * (1.0 + 0.01 * rng.standard_normal(2))
         a_ij = np.array(term(0, 1, *r, r2, F, *v, rho_i, rho_j, M, tau, prm))
         a_ji = np.array(term(1, 0, *-r, r2, F, *-v, rho_j, rho_i, M, tau, prm))

@@ -13,7 +13,8 @@ tank with gauges every 4 D (docs/history.md, 0.5.25) saw the h = 1.3 dx crest wi
 H/2 with its volume kept (0.0415 -> 0.0403 m^2; 2 H / k = 0.0413 m^2), and free-slip walls (no viscous wall term)
 or c0 = 20 u_ref leave the decay as it is.  In 3-D (74 lattice neighbours at h = 1.3 dx) a 16 D tank 5 dx wide
 kept the wave (0.5.29, one draw: 0.954, 1.005, 0.964 H at 2, 6, 10 D; three draws of the 2-D twin 0.81-0.90 H at
-10 D).  Both configurations run in `make validate` (slow: 7.5 and 11 min on one thread here); the default's is a known defect, recorded as a non-strict xfail.
+10 D).  Both configurations run in `make validate` (slow: 7.5 and 11 min on one thread here); the default's is a
+known defect, recorded as a non-strict xfail.
 """
 
 import numpy as np

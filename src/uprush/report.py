@@ -10,7 +10,8 @@ Per study kind (see ``study``):
   non-breaking, Eqs. 18, 21, 22 and a fit R/D = a (H/D)^b to the runs that break
   during run-up, or in the washback where fewer than two break during run-up); the regime of every
   case on an H/D vs cot(beta) map with Eqs. 19-20 and Grilli's slope parameter;
-  Fig. 5 (particles of a breaking wave at the paper's t* = t sqrt(g/H), counted from the crest's arrival at the toe);
+  Fig. 5 (particles of a breaking wave at the paper's t* = t sqrt(g/H), counted from the crest's arrival at the toe)
+  and a close-up of its first breaking;
 * ``viscosity`` — Table 3 beside the paper, and whether u_max came in the backwash;
 * ``bp4`` — run-up vs the laboratory data and free-surface profiles vs the lab at
   each t*, with the RMS error.
@@ -580,7 +581,8 @@ def _breaking_section(s) -> str:
 
 def _fig5(s, out) -> str | None:
     """Particles of the case closest to the paper's Fig. 5 wave (H/D = 0.65, D = 0.4 m, beta = 20 deg), whatever
-    regime the model finds for it (the caption says which), among the cases with H/D >= 0.5."""
+    regime the model finds for it (the caption says which), among the cases with H/D >= 0.5; where it breaks, a
+    second figure zooms on its first breaking (``_breaking_zoom``)."""
     cands = [r for r in s.done if r["H_over_D"] >= 0.5]
     if not cands:
         return None
@@ -590,8 +592,6 @@ def _fig5(s, out) -> str | None:
     pvd = d / "particles.pvd"
     if not pvd.exists():
         return None
-
-    import meshio
 
     entries = [(float(t), f) for t, f in re.findall(r'timestep="([^"]+)"[^>]*file="([^"]+)"', pvd.read_text())]
     summ = json.loads((d / "summary.json").read_text())
@@ -607,26 +607,28 @@ def _fig5(s, out) -> str | None:
     def t_star(t):
         return FIG5_T_STAR[0] + (t - t_toe) * scale
 
+    x_lo, x_hi = tank["x_toe"] - 1.0, (summ.get("x_runup_m") or tank["x_shore"]) + 0.3
+    z_hi = c.tank.depth + 1.2 * max(summ.get("runup_m") or 0.0, 2 * H)  # the water's highest reach, and some air
+    stretch = vertical_stretch(x_hi - x_lo, z_hi)
     fig, axes = plt.subplots(5, 2, figsize=(8, 9), sharex=True, sharey=True)
     gap = c.output.snapshot_interval * scale  # a snapshot further than one interval from a t* is not of it
     sc, missing = None, []
     for ax, ts in zip(axes.T.ravel(), FIG5_T_STAR):
         t, f = min(entries, key=lambda e: abs(t_star(e[0]) - ts))
-        ax.set_aspect("equal")
+        ax.set_aspect(stretch)
         if abs(t_star(t) - ts) > gap:
             missing.append(ts)
             ax.set_title(f"paper {ts}: no snapshot", fontsize=8)
             continue
-        mesh = meshio.read(d / f)
-        p = mesh.points
-        sc = ax.scatter(p[:, 0], p[:, 2], c=mesh.point_data["speed"], s=1, cmap="jet", vmin=0, vmax=3)
+        sc = _speed_scatter(ax, d / f, 1)
         ax.set_title(f"t* = {t_star(t):.2f} (paper {ts})", fontsize=8)
-    x_r = summ.get("x_runup_m") or tank["x_shore"]
-    axes[0, 0].set_xlim(tank["x_toe"] - 1.0, x_r + 0.3)
+    axes[0, 0].set_xlim(x_lo, x_hi)
+    axes[0, 0].set_ylim(0.0, z_hi)
     if sc is not None:
         fig.colorbar(sc, ax=axes, shrink=0.5, label="speed (m/s)")
     fig.suptitle(f"Fig. 5: {r['label']} ({s.tag}), run-up (left) and washback (right); t* = t sqrt(g/H), "
-                 f"crest at the toe at t* = {FIG5_T_STAR[0]}", fontsize=9)
+                 f"crest at the toe at t* = {FIG5_T_STAR[0]}" + (f"\nheights drawn {stretch:.3g}x" if stretch > 1 else ""),
+                 fontsize=9)
     name = f"fig5_breaking_{s.slug}.png"
     output.write_png(fig, out / name, DPI)
     one = summ if r.get("realisations", 1) > 1 else r  # the snapshots' run, not the mean of the case's runs
@@ -634,14 +636,89 @@ def _fig5(s, out) -> str | None:
     regime = ("does not break" if one["breaking"] == "none" else
               f"breaks {'in the washback' if one['breaking'] == 'washback' else 'during run-up'} "
               f"(t = {one['t_break_s']:.2f} s)")
-    return (f"Fig. 5 from case `{r['label']}`{of_run}, which in the model {regime}, maximum run-up at "
-            f"t* = {t_star(one['t_runup_s']):.1f}; the paper's wave breaks during run-up. The paper does not give its "
-            f"tank's length, so t* = t √(g/H) is counted from the crest's arrival at the beach toe, placed at the "
-            f"paper's first frame ({FIG5_T_STAR[0]}, 'as the wave is reaching the inclined beach'). Snapshots every "
-            f"{s.case_of(r).case.output.snapshot_interval:g} s, the nearest to each of the paper's t*"
-            + (f"; none near t* = {', '.join(f'{ts:g}' for ts in missing)} (the run's snapshots end at "
-               f"t* = {t_star(entries[-1][0]):.2f}), whose panels are left empty" if missing else "")
-            + f":\n\n![fig5]({name})")
+    md = (f"Fig. 5 from case `{r['label']}`{of_run}, which in the model {regime}, maximum run-up at "
+          f"t* = {t_star(one['t_runup_s']):.1f}; the paper's wave breaks during run-up. The paper does not give its "
+          f"tank's length, so t* = t √(g/H) is counted from the crest's arrival at the beach toe, placed at the "
+          f"paper's first frame ({FIG5_T_STAR[0]}, 'as the wave is reaching the inclined beach'). Snapshots every "
+          f"{c.output.snapshot_interval:g} s, the nearest to each of the paper's t*"
+          + (f"; none near t* = {', '.join(f'{ts:g}' for ts in missing)} (the run's snapshots end at "
+             f"t* = {t_star(entries[-1][0]):.2f}), whose panels are left empty" if missing else "")
+          + (f"; heights are drawn {stretch:.3g} times their length scale, or the {x_hi - x_lo:.1f} m of tank "
+             f"would be a line" if stretch > 1 else "")
+          + f":\n\n![fig5]({name})")
+    zoom = _breaking_zoom(s, out, r, d, summ, entries, c.output.snapshot_interval, t_star)
+    return md + ("\n\n" + zoom if zoom else "")
+
+
+#: Fig. 5's panels are at most this many times longer than high; a longer tank has its heights stretched
+FIG5_MAX_ELONGATION = 2.5
+
+
+def vertical_stretch(length: float, height: float) -> float:
+    """How many times the heights of a ``length`` by ``height`` panel are drawn their length scale: 1 (equal
+    aspect) unless the panel would be more than ``FIG5_MAX_ELONGATION`` times longer than high."""
+    return max(1.0, length / height / FIG5_MAX_ELONGATION)
+
+
+def frames_around(entries: list[tuple[float, str]], t0: float, interval: float, before: int = 2,
+                  after: int = 3) -> list[tuple[float, str]]:
+    """The snapshots (time, file) nearest t0 + k interval for k = -before .. after, each within half an
+    interval of its time, in time order, none twice."""
+    picked = []
+    for k in range(-before, after + 1):
+        t, f = min(entries, key=lambda e: abs(e[0] - t0 - k * interval))
+        if abs(t - t0 - k * interval) <= 0.5 * interval and (t, f) not in picked:
+            picked.append((t, f))
+    return picked
+
+
+def _speed_scatter(ax, path: Path, size: float, window=None):
+    """Particles of one snapshot (x, z), coloured by speed (0-3 m/s); only those inside ``window``
+    ((x_lo, x_hi, z_lo, z_hi)) where one is given."""
+    import meshio
+
+    mesh = meshio.read(path)
+    p, v = mesh.points, mesh.point_data["speed"]
+    if window is not None:
+        inside = ((p[:, 0] >= window[0]) & (p[:, 0] <= window[1]) & (p[:, 2] >= window[2]) & (p[:, 2] <= window[3]))
+        p, v = p[inside], v[inside]
+    return ax.scatter(p[:, 0], p[:, 2], c=v, s=size, cmap="jet", vmin=0, vmax=3)
+
+
+def _breaking_zoom(s, out, r, d, summ, entries, interval, t_star) -> str | None:
+    """The particles around the run's first breaking (``breaking``: the overturned column at t_break, x_break) at
+    equal aspect: the snapshots nearest t_break - 2 .. + 3 snapshot intervals, in a window 4 H either side of
+    x_break, from H below the bed there to 2 H above the still water."""
+    if summ.get("breaking", "none") == "none" or not summ.get("break_xz_m") or summ.get("t_break_s") is None:
+        return None
+    t_b, (x_b, _) = summ["t_break_s"], summ["break_xz_m"]
+    frames = frames_around(entries, t_b, interval)
+    if not frames:
+        return None
+    H, D = summ["resolved"]["H"], summ["case"]["tank"]["depth"]
+    beta = math.radians(summ["case"]["tank"]["beach_angle_deg"])
+    bed = max(0.0, (x_b - summ["tank"]["x_toe"]) * math.tan(beta))  # the bed's height under x_break
+    window = (x_b - 4 * H, x_b + 4 * H, max(0.0, bed - H), D + 2 * H)
+    fig, axes = plt.subplots(len(frames), 1, figsize=(6, 1.0 + 1.6 * len(frames)), sharex=True, sharey=True,
+                             squeeze=False)
+    # a marker about one particle spacing across: the axes are some 4.5 of the figure's 6 inches wide
+    size = (4.5 * 72 * summ["case"]["particles"]["spacing"] / (window[1] - window[0])) ** 2
+    for ax, (t, f) in zip(axes[:, 0], frames):
+        sc = _speed_scatter(ax, d / f, size, window)
+        ax.axvline(x_b, color="k", lw=0.6, ls="--")
+        ax.set_aspect("equal")
+        ax.set_title(f"t = {t:.2f} s (t* = {t_star(t):.2f}), t - t_break = {t - t_b:+.2f} s", fontsize=8)
+    axes[0, 0].set_xlim(window[0], window[1])
+    axes[0, 0].set_ylim(window[2], window[3])
+    axes[-1, 0].set_xlabel("x (m)")
+    fig.colorbar(sc, ax=axes, shrink=0.6, label="speed (m/s)")
+    fig.suptitle(f"First breaking of {r['label']} ({s.tag}): {summ['breaking']}, t_break = {t_b:.2f} s at "
+                 f"x = {x_b:.2f} m (dashed)", fontsize=9)
+    name = f"fig5_first_breaking_{s.slug}.png"
+    output.write_png(fig, out / name, DPI)
+    return (f"The first breaking of `{r['label']}` close up, at equal aspect: the breaking detector's overturned "
+            f"column at t = {t_b:.2f} s, x = {x_b:.2f} m (dashed line), and the snapshots nearest to "
+            f"{interval:g} s intervals around it ({len(frames)} of 6 found):\n\n![first breaking]({name})")
 
 
 # -- viscosity ---------------------------------------------------------------

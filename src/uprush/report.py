@@ -627,8 +627,8 @@ def _fig5(s, out) -> str | None:
     if sc is not None:
         fig.colorbar(sc, ax=axes, shrink=0.5, label="speed (m/s)")
     fig.suptitle(f"Fig. 5: {r['label']} ({s.tag}), run-up (left) and washback (right); t* = t sqrt(g/H), "
-                 f"crest at the toe at t* = {FIG5_T_STAR[0]}" + (f"\nheights drawn {stretch:.3g}x" if stretch > 1 else ""),
-                 fontsize=9)
+                 f"crest at the toe at t* = {FIG5_T_STAR[0]}"
+                 + (f"\nheights drawn {stretch:.3g}x" if stretch > 1 else ""), fontsize=9)
     name = f"fig5_breaking_{s.slug}.png"
     output.write_png(fig, out / name, DPI)
     one = summ if r.get("realisations", 1) > 1 else r  # the snapshots' run, not the mean of the case's runs

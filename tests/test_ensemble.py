@@ -45,6 +45,20 @@ def test_realisations_are_other_draws_of_the_same_run_up():
     assert all(abs(r - mean) < 0.1 * mean for r in runs), runs
 
 
+def test_a_realisations_shift_grows_while_the_water_settles():
+    """The settling's damping does not erase a realisation: in the demo tank the 1e-6 dx shift has grown at least a
+    thousandfold (median over the particles) after 1 s of the 3 s wait, so each realisation meets the paddle in
+    another settled state.  (Measured, 0.5.31: median 0.0085 dx at 1 s, 0.19 dx at the paddle start; in BP4's tank
+    0.05 dx at its start.)"""
+    dx, moved = None, []
+    for k in (0, 1):
+        c = case.apply_overrides(case.load("demo"), [f"particles.realisation={k}"])
+        dx, m = c.particles.spacing, Model(c)
+        Simulation(m).run(end_time=1.0)
+        moved.append(m.pos[np.argsort(m.ids)])
+    assert np.median(np.linalg.norm(moved[1] - moved[0], axis=1)) > 1e3 * Model.REALISATION_SHIFT * dx
+
+
 def _row(label, k, status="done", R=None, breaking="none", group=None):
     return {"label": label if k == 0 else f"{label}_r{k}", "group": group or label, "realisation": k, "key": f"{label}{k}",
             "status": status, "R_over_D": R, "u_max": None if R is None else 2 * R, "breaking": breaking,

@@ -4,7 +4,7 @@ VENV ?= .venv
 BIN = $(VENV)/bin
 CORES ?= $(shell $(PY) -c 'import os; print(os.cpu_count() or 1)')
 
-.PHONY: demo test bench setup validate validate-3d validate-fine validate-realisations
+.PHONY: demo test bench setup validate validate-3d validate-fine validate-breaking validate-realisations
 
 $(BIN)/uprush: pyproject.toml
 	$(PY) -m venv $(VENV)
@@ -51,6 +51,14 @@ validate-fine: setup ## Table 2's 11 acceptance cases at Delta = 0.01 m into run
 	-$(BIN)/uprush study parameter --set particles.spacing=0.01 --only 'HD0.2_*' --only 'HD0.25_*' \
 		--only 'HD0.3_beta20*' --only 'HD0.35_*' --only 'HD0.4_*' \
 		--out runs/validate/parameter-2d-dx0.01 --no-progress
+	$(BIN)/uprush report runs/validate
+
+# the 5 deg beach's breakers at D/Delta = 40 (Delta = 0.01 m; at the study's 20 they break only in the backwash), with
+# snapshots every 0.1 s for the report's close-up of the first breaking (Fig. 5); one core each: H/D 0.5 breaks during
+# run-up (0.5.30, 4768 s on one thread beside other runs), H/D 0.3 in the washback (3558 s, the same)
+validate-breaking: setup ## H/D 0.3 and 0.5 on 5 deg at Delta = 0.01 m into runs/validate, then the report
+	-$(BIN)/uprush study parameter --set particles.spacing=0.01 --set output.snapshot_interval=0.1 \
+		--only 'HD0.[35]_beta5_D0.4' --out runs/validate/parameter-2d-5deg-dx0.01 --no-progress
 	$(BIN)/uprush report runs/validate
 
 # more realisations of the runs `make validate` made (its runs are realisation 0, not re-run): Table 1 three per level,

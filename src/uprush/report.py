@@ -660,8 +660,12 @@ def vertical_stretch(length: float, height: float) -> float:
     return max(1.0, length / height / FIG5_MAX_ELONGATION)
 
 
-def frames_around(entries: list[tuple[float, str]], t0: float, interval: float, before: int = 2,
-                  after: int = 3) -> list[tuple[float, str]]:
+#: the close-up of the first breaking shows the snapshots from this many intervals before t_break to this many after
+ZOOM_FRAMES = (2, 3)
+
+
+def frames_around(entries: list[tuple[float, str]], t0: float, interval: float, before: int = ZOOM_FRAMES[0],
+                  after: int = ZOOM_FRAMES[1]) -> list[tuple[float, str]]:
     """The snapshots (time, file) nearest t0 + k interval for k = -before .. after, each within half an
     interval of its time, in time order, none twice."""
     picked = []
@@ -718,7 +722,7 @@ def _breaking_zoom(s, out, r, d, summ, entries, interval, t_star) -> str | None:
     output.write_png(fig, out / name, DPI)
     return (f"The first breaking of `{r['label']}` close up, at equal aspect: the breaking detector's overturned "
             f"column at t = {t_b:.2f} s, x = {x_b:.2f} m (dashed line), and the snapshots nearest to "
-            f"{interval:g} s intervals around it ({len(frames)} of 6 found):\n\n![first breaking]({name})")
+            f"{interval:g} s intervals around it ({len(frames)} of {sum(ZOOM_FRAMES) + 1} found):\n\n![first breaking]({name})")
 
 
 # -- viscosity ---------------------------------------------------------------

@@ -49,13 +49,13 @@ validate-3d: setup   ## 3-D Table 1 (dx 0.03, 0.025 m), H/D 0.2, 0.3, 0.65 and 0
 # 0.5.24 on 2 cores: 1 h 17 min, 10 of the 11 within 20 % of Table 2
 validate-fine: setup ## Table 2's 11 acceptance cases at Delta = 0.01 m into runs/validate, then the report
 	-$(BIN)/uprush study parameter --set particles.spacing=0.01 --only 'HD0.2_*' --only 'HD0.25_*' \
-		--only 'HD0.3_beta20*' --only 'HD0.35_*' --only 'HD0.4_*' \
+		--only 'HD0.3_beta20*' --only 'HD0.35_*' --only 'HD0.4_beta20*' \
 		--out runs/validate/parameter-2d-dx0.01 --no-progress
 	$(BIN)/uprush report runs/validate
 
 # the 5 deg beach's breakers at D/Delta = 40 (Delta = 0.01 m; at the study's 20 they break only in the backwash), with
 # snapshots every 0.1 s for the report's close-up of the first breaking (Fig. 5); one core each: H/D 0.5 breaks during
-# run-up (0.5.30, 4768 s on one thread beside other runs), H/D 0.3 in the washback (3558 s, the same)
+# run-up (c12871e, 4768 s on one thread beside other runs), H/D 0.3 in the washback (1eea405, 3558 s)
 validate-breaking: setup ## H/D 0.3, 0.4 and 0.5 on 5 deg at Delta = 0.01 m into runs/validate, then the report
 	-$(BIN)/uprush study parameter --set particles.spacing=0.01 --set output.snapshot_interval=0.1 \
 		--only 'HD0.[345]_beta5_D0.4' --out runs/validate/parameter-2d-5deg-dx0.01 --no-progress
@@ -68,5 +68,5 @@ validate-realisations: setup ## Table 1 x3, BP4 H/d 0.3 x5, Table 2's acceptance
 	-$(BIN)/uprush study convergence --dim 2 --realisations 3 --out runs/validate/convergence-2d --no-progress
 	-$(BIN)/uprush study bp4 --dim 2 --realisations 5 --only Hd0.3 --out runs/validate/bp4-2d --no-progress
 	-$(BIN)/uprush study parameter --dim 2 --realisations 3 --only 'HD0.2_*' --only 'HD0.25_*' \
-		--only 'HD0.3_beta20*' --only 'HD0.35_*' --only 'HD0.4_*' --out runs/validate/parameter-2d --no-progress
+		--only 'HD0.3_beta20*' --only 'HD0.35_*' --only 'HD0.4_beta20*' --out runs/validate/parameter-2d --no-progress
 	$(BIN)/uprush report runs/validate

@@ -651,7 +651,7 @@ def _fig5(s, out) -> str | None:
 
 
 #: Fig. 5's panels are at most this many times longer than high; a longer tank has its heights stretched
-FIG5_MAX_ELONGATION = 2.5
+FIG5_MAX_ELONGATION = 4.0
 
 
 def vertical_stretch(length: float, height: float) -> float:
@@ -666,14 +666,14 @@ ZOOM_FRAMES = (2, 3)
 
 def frames_around(entries: list[tuple[float, str]], t0: float, interval: float, before: int = ZOOM_FRAMES[0],
                   after: int = ZOOM_FRAMES[1]) -> list[tuple[float, str]]:
-    """The snapshots (time, file) nearest t0 + k interval for k = -before .. after, each within half an
-    interval of its time, in time order, none twice."""
-    picked = []
-    for k in range(-before, after + 1):
-        t, f = min(entries, key=lambda e: abs(e[0] - t0 - k * interval))
-        if abs(t - t0 - k * interval) <= 0.5 * interval and (t, f) not in picked:
-            picked.append((t, f))
-    return picked
+    """The snapshot (time, file) nearest t0, if one lies within ``interval`` of it, with the ``before`` snapshots
+    ahead of it and the ``after`` ones behind it (as many as the run has), in time order."""
+    if not entries:
+        return []
+    i = min(range(len(entries)), key=lambda k: abs(entries[k][0] - t0))
+    if abs(entries[i][0] - t0) > interval:
+        return []
+    return entries[max(0, i - before):i + after + 1]
 
 
 def _speed_scatter(ax, path: Path, size: float, window=None):
@@ -691,8 +691,8 @@ def _speed_scatter(ax, path: Path, size: float, window=None):
 
 def _breaking_zoom(s, out, r, d, summ, entries, interval, t_star) -> str | None:
     """The particles around the run's first breaking (``breaking``: the overturned column at t_break, x_break) at
-    equal aspect: the snapshots nearest t_break - 2 .. + 3 snapshot intervals, in a window 4 H either side of
-    x_break, from H below the bed there to 2 H above the still water."""
+    equal aspect: the snapshot nearest t_break with ``ZOOM_FRAMES`` snapshots before and after it, in a window 4 H
+    either side of x_break, from H below the bed there to 2 H above the still water or the bed."""
     if summ.get("breaking", "none") == "none" or not summ.get("break_xz_m") or summ.get("t_break_s") is None:
         return None
     t_b, (x_b, _) = summ["t_break_s"], summ["break_xz_m"]
@@ -702,11 +702,12 @@ def _breaking_zoom(s, out, r, d, summ, entries, interval, t_star) -> str | None:
     H, D = summ["resolved"]["H"], summ["case"]["tank"]["depth"]
     beta = math.radians(summ["case"]["tank"]["beach_angle_deg"])
     bed = max(0.0, (x_b - summ["tank"]["x_toe"]) * math.tan(beta))  # the bed's height under x_break
-    window = (x_b - 4 * H, x_b + 4 * H, max(0.0, bed - H), D + 2 * H)
-    fig, axes = plt.subplots(len(frames), 1, figsize=(6, 1.0 + 1.6 * len(frames)), sharex=True, sharey=True,
-                             squeeze=False)
-    # a marker about one particle spacing across: the axes are some 4.5 of the figure's 6 inches wide
-    size = (4.5 * 72 * summ["case"]["particles"]["spacing"] / (window[1] - window[0])) ** 2
+    window = (x_b - 4 * H, x_b + 4 * H, max(0.0, bed - H), max(D, bed) + 2 * H)
+    width = 4.2  # inches of each panel, the figure's 6 less the colour bar; its height keeps the window's aspect
+    height = width * (window[3] - window[2]) / (window[1] - window[0])
+    fig, axes = plt.subplots(len(frames), 1, figsize=(6, 0.8 + (height + 0.4) * len(frames)), sharex=True,
+                             sharey=True, squeeze=False)
+    size = (width * 72 * summ["case"]["particles"]["spacing"] / (window[1] - window[0])) ** 2  # one spacing across
     for ax, (t, f) in zip(axes[:, 0], frames):
         sc = _speed_scatter(ax, d / f, size, window)
         ax.axvline(x_b, color="k", lw=0.6, ls="--")
@@ -721,8 +722,9 @@ def _breaking_zoom(s, out, r, d, summ, entries, interval, t_star) -> str | None:
     name = f"fig5_first_breaking_{s.slug}.png"
     output.write_png(fig, out / name, DPI)
     return (f"The first breaking of `{r['label']}` close up, at equal aspect: the breaking detector's overturned "
-            f"column at t = {t_b:.2f} s, x = {x_b:.2f} m (dashed line), and the snapshots nearest to "
-            f"{interval:g} s intervals around it ({len(frames)} of {sum(ZOOM_FRAMES) + 1} found):\n\n![first breaking]({name})")
+            f"column at t = {t_b:.2f} s, x = {x_b:.2f} m (dashed line), in the snapshot nearest it and those around it "
+            f"(every {interval:g} s; {len(frames)} of {sum(ZOOM_FRAMES) + 1}):\n\n"
+            f"![first breaking]({name})")
 
 
 # -- viscosity ---------------------------------------------------------------

@@ -55,7 +55,8 @@ validate-fine: setup ## Table 2's 11 acceptance cases at Delta = 0.01 m into run
 
 # the 5 deg beach's breakers at D/Delta = 40 (Delta = 0.01 m; at the study's 20 they break only in the backwash), with
 # snapshots every 0.1 s for the report's close-up of the first breaking (Fig. 5); one core each: H/D 0.5 breaks during
-# run-up (c12871e, 4768 s on one thread beside other runs), H/D 0.3 in the washback (1eea405, 3558 s)
+# run-up (c12871e, 4768 s on one thread beside other runs), H/D 0.3 and 0.4 in the washback
+# (1eea405, 3558 s; eaddd80, 4255 s)
 validate-breaking: setup ## H/D 0.3, 0.4 and 0.5 on 5 deg at Delta = 0.01 m into runs/validate, then the report
 	-$(BIN)/uprush study parameter --set particles.spacing=0.01 --set output.snapshot_interval=0.1 \
 		--only 'HD0.[345]_beta5_D0.4' --out runs/validate/parameter-2d-5deg-dx0.01 --no-progress

@@ -50,12 +50,12 @@ def test_a_realisations_shift_grows_while_the_water_settles():
     thousandfold (median over the particles) after 1 s of the 3 s wait, so each realisation meets the paddle in
     another settled state.  (Measured, 0.5.31: median 0.0085 dx at 1 s, 0.19 dx at the paddle start; in BP4's tank
     0.05 dx at its start.)"""
-    dx, moved = None, []
+    moved = []
     for k in (0, 1):
-        c = case.apply_overrides(case.load("demo"), [f"particles.realisation={k}"])
-        dx, m = c.particles.spacing, Model(c)
+        m = Model(case.apply_overrides(case.load("demo"), [f"particles.realisation={k}"]))
         Simulation(m).run(end_time=1.0)
         moved.append(m.pos[np.argsort(m.ids)])
+    dx = case.load("demo").particles.spacing
     assert np.median(np.linalg.norm(moved[1] - moved[0], axis=1)) > 1e3 * Model.REALISATION_SHIFT * dx
 
 

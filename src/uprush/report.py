@@ -41,7 +41,7 @@ from . import __version__, ensemble, forecast, output, richardson, validation  #
 from . import case as case_mod  # noqa: E402
 from . import study as study_mod  # noqa: E402
 from .breaking import grilli_limit, grilli_type, runup_breaking_limit, slope_parameter, washback_limit  # noqa: E402
-from .tank import runup_lab_fit, runup_law, runup_sps_fit  # noqa: E402
+from .tank import bed_line, runup_lab_fit, runup_law, runup_sps_fit  # noqa: E402
 from .wavemaker import paddle  # noqa: E402
 
 DPI = 80
@@ -646,7 +646,7 @@ def _fig5(s, out) -> str | None:
           + (f"; heights are drawn {stretch:.3g} times their length scale, or the {x_hi - x_lo:.1f} m of tank "
              f"would be a line" if stretch > 1 else "")
           + f":\n\n![fig5]({name})")
-    zoom = _breaking_zoom(s, out, r, d, summ, entries, c.output.snapshot_interval, t_star)
+    zoom = _breaking_zoom(s, out, r, d, summ, c, H, entries, t_star)
     return md + ("\n\n" + zoom if zoom else "")
 
 
@@ -689,25 +689,25 @@ def _speed_scatter(ax, path: Path, size: float, window=None):
     return ax.scatter(p[:, 0], p[:, 2], c=v, s=size, cmap="jet", vmin=0, vmax=3)
 
 
-def _breaking_zoom(s, out, r, d, summ, entries, interval, t_star) -> str | None:
+def _breaking_zoom(s, out, r, d, summ, c, H, entries, t_star) -> str | None:
     """The particles around the run's first breaking (``breaking``: the overturned column at t_break, x_break) at
     equal aspect: the snapshot nearest t_break with ``ZOOM_FRAMES`` snapshots before and after it, in a window 4 H
     either side of x_break, from H below the bed there to 2 H above the still water or the bed."""
     if summ.get("breaking", "none") == "none" or not summ.get("break_xz_m") or summ.get("t_break_s") is None:
         return None
     t_b, (x_b, _) = summ["t_break_s"], summ["break_xz_m"]
+    interval = c.output.snapshot_interval
     frames = frames_around(entries, t_b, interval)
     if not frames:
         return None
-    H, D = summ["resolved"]["H"], summ["case"]["tank"]["depth"]
-    beta = math.radians(summ["case"]["tank"]["beach_angle_deg"])
-    bed = max(0.0, (x_b - summ["tank"]["x_toe"]) * math.tan(beta))  # the bed's height under x_break
+    D = c.tank.depth
+    bed = float(bed_line(x_b, summ["tank"]["x_toe"], c.tank.beach_angle_deg))  # the bed's height under x_break
     window = (x_b - 4 * H, x_b + 4 * H, max(0.0, bed - H), max(D, bed) + 2 * H)
     width = 4.2  # inches of each panel, the figure's 6 less the colour bar; its height keeps the window's aspect
     height = width * (window[3] - window[2]) / (window[1] - window[0])
     fig, axes = plt.subplots(len(frames), 1, figsize=(6, 0.8 + (height + 0.4) * len(frames)), sharex=True,
                              sharey=True, squeeze=False)
-    size = (width * 72 * summ["case"]["particles"]["spacing"] / (window[1] - window[0])) ** 2  # one spacing across
+    size = (width * 72 * c.particles.spacing / (window[1] - window[0])) ** 2  # one spacing across
     for ax, (t, f) in zip(axes[:, 0], frames):
         sc = _speed_scatter(ax, d / f, size, window)
         ax.axvline(x_b, color="k", lw=0.6, ls="--")

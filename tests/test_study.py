@@ -621,6 +621,7 @@ def test_against_law_divides_by_eq18_per_beach():
     """Each beach's (and depth's) mean R/D / law (Eq. 18: 2.831 sqrt(cot beta) (H/D)^1.25) for model and paper; a case that
     breaks during run-up, where the law does not hold, is left out."""
     from uprush import report
+    from uprush.linear_runup import linear_runup
     from uprush.tank import runup_law
 
     # the law's value that the lab data's note quotes (shared/validation/runup_law_check.md: R/d = 0.0861 at H/d = 0.0185
@@ -635,6 +636,11 @@ def test_against_law_divides_by_eq18_per_beach():
     md = "\n".join(report.against_law(rows))
     line = next(ln for ln in md.splitlines() if ln.startswith("| 30 "))
     assert "| 0.4 | 0.1 0.2 | 1 | 0.9 | 1.1 | 1.2 | 1.1 | 1.3 |" in line
+    # then model and paper over the exact linear theory (uprush.linear_runup), the mean of the two cases' ratios
+    exact = [linear_runup(0.1, 30.0), linear_runup(0.2, 30.0)]
+    model = np.mean([1.1 * runup_law(0.1, 30.0) / exact[0], 0.9 * law / exact[1]])
+    paper = np.mean([1.1 * runup_law(0.1, 30.0) / exact[0], 1.3 * law / exact[1]])
+    assert line.endswith(f"| 1.3 | {model:.4g} | {paper:.4g} |")
     assert report.against_law(rows[2:]) == []
 
 

@@ -41,6 +41,7 @@ from . import __version__, ensemble, forecast, output, richardson, validation  #
 from . import case as case_mod  # noqa: E402
 from . import study as study_mod  # noqa: E402
 from .breaking import grilli_limit, grilli_type, runup_breaking_limit, slope_parameter, washback_limit  # noqa: E402
+from .linear_runup import linear_runup  # noqa: E402
 from .tank import bed_line, runup_lab_fit, runup_law, runup_sps_fit  # noqa: E402
 from .wavemaker import paddle  # noqa: E402
 
@@ -50,6 +51,11 @@ REST_NOTE = ("R/D is the shoreline particle's height above the nominal depth D (
              "centre up to about 0.55 Δ from D (the last particle of the thin shoreline wedge; on MK walls it also "
              "floats where the wall force carries its weight): the difference is a resolution error. Both count "
              "from the paddle start (runs made before the gauge did so have both recomputed from the 0.01 s samples).")
+LINEAR_NOTE = ("'linear theory' is the maximum run-up of Synolakis (1987)'s exact linear solution for a solitary wave "
+               "of height H at the toe of a plane beach joined to constant depth (``uprush.linear_runup``), which the "
+               "nonlinear shallow-water equations share for waves that do not break; Eq. 18 is its long-beach limit, "
+               "6 % under it on 20° and 11 % on 30° at H/D = 0.2. Both count from the still water and hold the wave's "
+               "height at the toe to H, where the model's wave arrives somewhat lower (the decay along the tank).")
 BODY_NOTE = ("'body' counts only shoreline particles connected to the body of water (a piece of at least one "
              "full kernel support, 21 particles in 2-D and 73 in 3-D): a run-up film thinner than a particle breaks "
              "into beads of a few particles that pass the paper's neighbour test and slide on up the beach; where the "
@@ -308,13 +314,13 @@ def parameter(s: _Study, out: Path, vfolder) -> str:
             diffs.append((abs(d), r["breaking"] == "washback"))
         table.append([r["H_over_D"], r["beta_deg"], r["depth_m"], r["spacing_m"], h_dx, r["R_over_D"],
                       r["R_over_D_rest"], r["paper_R_over_D"], d, runup_law(r["H_over_D"], r["beta_deg"]),
-                      r["breaking"], r["status"]])
+                      linear_runup(r["H_over_D"], r["beta_deg"]), r["breaking"], r["status"]])
     header = ["H/D", "β (°)", "D (m)", "Δ (m)", "H/Δ", "R/D", "R/D from rest", "paper R/D", "diff %", "law (Eq. 18)",
-              "breaking", "status"]
+              "linear theory", "breaking", "status"]
     _spread_columns(header, table, t2, 6, [("runs", lambda _, r: r["realisations"]),
                                            ("R/D sd", lambda _, r: r.get("R_over_D_sd"))])
     md.append(_md_table(header, table))
-    md += ["", REST_NOTE]
+    md += ["", REST_NOTE, "", LINEAR_NOTE]
     if diffs:
         d = np.array([a for a, _ in diffs])
         calm = np.array([a for a, w in diffs if not w])
@@ -360,21 +366,25 @@ def _unbroken_by_beach(rows) -> list[tuple[tuple, list]]:
 
 def against_law(rows) -> list[str]:
     """The model and the paper against theory: for each beach and depth, the mean ratio of R/D to the run-up law
-    (Eq. 18, Synolakis 1987, for non-breaking waves) over the Table 2 cases that do not break during run-up;
-    Markdown lines (none without such cases)."""
+    (Eq. 18, Synolakis 1987, for non-breaking waves) and to the exact linear theory it approximates
+    (``linear_runup``) over the Table 2 cases that do not break during run-up; Markdown lines (none without such
+    cases)."""
     table = []
     for (beta, depth), rs in _unbroken_by_beach(rows):
         law = np.array([runup_law(r["H_over_D"], beta) for r in rs])
-        model = np.array([r["R_over_D"] for r in rs]) / law
-        paper = np.array([r["paper_R_over_D"] for r in rs]) / law
-        table.append([beta, depth, " ".join(f"{r['H_over_D']:g}" for r in rs), model.mean(), model.min(),
-                      model.max(), paper.mean(), paper.min(), paper.max()])
+        exact = np.array([linear_runup(r["H_over_D"], beta) for r in rs])
+        model = np.array([r["R_over_D"] for r in rs])
+        paper = np.array([r["paper_R_over_D"] for r in rs])
+        table.append([beta, depth, " ".join(f"{r['H_over_D']:g}" for r in rs), (model / law).mean(),
+                      (model / law).min(), (model / law).max(), (paper / law).mean(), (paper / law).min(),
+                      (paper / law).max(), (model / exact).mean(), (paper / exact).mean()])
     if not table:
         return []
-    return ["", "Against the run-up law (Eq. 18), which holds for waves that do not break during run-up: R/D divided "
-            "by the law's value, per beach and depth.", "",
-            _md_table(["β (°)", "D (m)", "H/D", "model / law, mean", "min", "max", "paper / law, mean", "min", "max"],
-                      table)]
+    return ["", "Against the run-up law (Eq. 18), which holds for waves that do not break during run-up, and the exact "
+            "linear theory it approximates for long beaches (Synolakis 1987; above the law on steep beaches): R/D "
+            "divided by each, per beach and depth.", "",
+            _md_table(["β (°)", "D (m)", "H/D", "model / law, mean", "min", "max", "paper / law, mean", "min", "max",
+                       "model / linear theory, mean", "paper / linear theory, mean"], table)]
 
 
 def growth(rows, lab) -> list[str]:
@@ -468,10 +478,11 @@ def _fig3(s, out):
         if pp:
             ax.plot(*zip(*pp), "s", mfc="none", color=c)
         ax.plot(hd, runup_law(hd, b), "-", color=c, lw=0.8)
+        ax.plot(hd[::8], [linear_runup(h, b) for h in hd[::8]], "--", color=c, lw=0.8)
     ax.set_xlabel("H/D")
     ax.set_ylabel("R/D")
     ax.set_ylim(0, None)
-    ax.legend(fontsize=7, title="filled: uprush, open: paper; lines: Eq. 18", title_fontsize=7)
+    ax.legend(fontsize=7, title="filled: uprush, open: paper;\nlines: Eq. 18, dashed: linear theory", title_fontsize=7)
     ax.set_title(f"Fig. 3: run-up vs wave height ({s.tag})", fontsize=10)
     return _save(fig, out / f"fig3_runup_{s.slug}.png")
 

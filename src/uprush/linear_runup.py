@@ -1,0 +1,69 @@
+"""Maximum run-up of a solitary wave on the canonical beach from linear long-wave theory (Synolakis 1987).
+
+The canonical beach is a plane slope of angle beta joined at its toe to water of constant depth d.  In
+units of d and sqrt(d/g) the still water is h = x / X0 on 0 <= x <= X0 = cot(beta) (x from the still
+shoreline, seaward) and h = 1 beyond.  The linear shallow-water equation eta_tt = (h eta_x)_x has, for
+the time-harmonic wave e^(-i k t), the bounded solution J0(2k sqrt(X0 x)) on the slope and an incident
+e^(-i k x) plus a reflected e^(i k x) wave over the constant depth.  Matching eta and its flux at the toe
+gives the shoreline elevation, i.e. the run-up, of the incident wave eta_I(x, t) = int Phi(k) e^(-ik(x+t)) dk
+(Synolakis 1987, J. Fluid Mech. 185, 523-545, section 2):
+
+    R(t) = 2 int Phi(k) e^(-ik(X0 + t)) / (J0(2k X0) - i J1(2k X0)) dk,
+
+and for the solitary wave eta_I(x, 0) = H sech^2(gamma x), gamma = sqrt(3H/4), its Fourier
+transform Phi(k) = H k / (2 gamma^2 sinh(pi k / (2 gamma))).  The maximum over t is the maximum run-up;
+Synolakis showed that the nonlinear shallow-water equations give the same maximum, so this is the run-up
+of any non-breaking solitary wave of height H at the toe.  For a long beach (gamma X0 >> 1) the Bessel
+functions' asymptotic forms reduce it to the run-up law R/d = 2.831 sqrt(cot beta) (H/d)^(5/4) (Eq. 18 of
+Shadloo et al.); on steep beaches the exact integral lies above the law (+11 % on 30 deg at H/d = 0.2) and
+tends to the standing wave's 2H of a vertical wall (X0 -> 0).
+"""
+
+import numpy as np
+from scipy.optimize import minimize_scalar
+from scipy.special import j0, j1
+
+_K_MAX = 40.0       # k up to 40 gamma: Phi(k) / Phi(0) < 1e-25 there
+_PER_SCALE = 50     # wavenumber points per 1 / max(1 / gamma, X0), the integrand's finest scale
+_T_STEP = 0.25      # coarse scan of t in steps of 0.25 / gamma (the crest passes in ~4 / gamma) before the bounded maximisation
+
+
+def _shoreline(H_over_d: float, cot_beta: float, per_scale: int):
+    """The integrand's wavenumbers and weights (Simpson's rule) and R(t) as a function of t."""
+    gamma = np.sqrt(0.75 * H_over_d)
+    dk = min(gamma, 1.0 / max(cot_beta, 1e-12)) / per_scale
+    n = int(np.ceil(_K_MAX * gamma / dk)) // 2 * 2 + 1
+    k = np.linspace(0.0, _K_MAX * gamma, n)
+    w = np.full(n, 2.0)
+    w[1::2] = 4.0
+    w[0] = w[-1] = 1.0
+    w *= (k[1] - k[0]) / 3.0
+    x = np.pi * k / (2.0 * gamma)
+    phi = np.empty(n)
+    phi[0] = H_over_d / (np.pi * gamma)  # the limit k -> 0 of H k / (2 gamma^2 sinh(pi k / 2 gamma))
+    phi[1:] = H_over_d * k[1:] / (2.0 * gamma**2 * np.sinh(x[1:]))
+    f = w * phi * np.exp(-1j * k * cot_beta) / (j0(2.0 * k * cot_beta) - 1j * j1(2.0 * k * cot_beta))
+
+    def runup(t):
+        """R(t): the real integrand over k >= 0 twice (Phi(-k) and the transfer function are conjugates)."""
+        return 4.0 * np.real(np.exp(-1j * np.outer(np.atleast_1d(t), k)) @ f)
+
+    return gamma, runup
+
+
+def linear_runup(H_over_d: float, beta_deg: float, per_scale: int = _PER_SCALE) -> float:
+    """Maximum run-up R/d of a solitary wave of height H/d on a plane beach of angle beta_deg (0 < beta <= 90)
+    joined to constant depth d: the maximum over time of Synolakis's exact linear shoreline elevation."""
+    if not 0.0 < H_over_d < 1.0:
+        raise ValueError(f"H_over_d = {H_over_d}: allowed 0 < H/d < 1")
+    if not 0.0 < beta_deg <= 90.0:
+        raise ValueError(f"beta_deg = {beta_deg}: allowed 0 < beta <= 90")
+    cot_beta = 1.0 / np.tan(np.radians(beta_deg)) if beta_deg < 90.0 else 0.0
+    gamma, runup = _shoreline(H_over_d, cot_beta, per_scale)
+    # the crest reaches the toe at t = -X0 and the shoreline a travel time 2 X0 later: scan generously around it
+    t = np.arange(-cot_beta - 12.0 / gamma, 3.0 * cot_beta + 12.0 / gamma, _T_STEP / gamma)
+    r = np.concatenate([runup(chunk) for chunk in np.array_split(t, max(1, t.size // 256))])
+    i = int(np.argmax(r))
+    best = minimize_scalar(lambda s: -runup(s)[0], bounds=(t[max(i - 1, 0)], t[min(i + 1, t.size - 1)]),
+                           method="bounded", options={"xatol": 1e-6 / gamma})
+    return float(max(-best.fun, r[i]))

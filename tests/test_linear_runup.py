@@ -1,0 +1,50 @@
+"""Synolakis (1987)'s exact linear run-up of a solitary wave on a plane beach joined to constant depth, against its
+two limits: the run-up law (Eq. 18) on a long beach and the standing wave of a vertical wall."""
+
+import numpy as np
+import pytest
+
+from uprush.linear_runup import linear_runup
+from uprush.tank import runup_law
+
+
+@pytest.mark.parametrize("H_over_d", [0.05, 0.3])
+def test_a_vertical_wall_doubles_the_wave(H_over_d):
+    """X0 = cot 90 deg = 0: the transfer function is 1 and the shoreline rises to 2H, the crest of the incident
+    wave plus its reflection (linear theory), to 1e-6."""
+    assert linear_runup(H_over_d, 90.0) == pytest.approx(2.0 * H_over_d, rel=1e-6)
+
+
+def test_a_long_beach_gives_the_runup_law():
+    """Eq. 18, 2.831 sqrt(cot beta) (H/d)^(5/4), is the exact integral's limit for gamma X0 >> 1, with an error that
+    falls as 1 / X0 (measured: +1.08 % at cot beta = 20, +0.54 % at 40, +0.28 % at 80 for H/d = 0.1): the error
+    halves (within 10 %) as the beach doubles, and is under 0.6 % from cot beta = 40."""
+    excess = []
+    for cot in (20.0, 40.0, 80.0):
+        beta = np.degrees(np.arctan(1.0 / cot))
+        excess.append(linear_runup(0.1, beta) / runup_law(0.1, beta) - 1.0)
+    assert excess[0] > excess[1] > excess[2] > 0.0
+    assert excess[0] / excess[1] == pytest.approx(2.0, rel=0.1)
+    assert excess[1] / excess[2] == pytest.approx(2.0, rel=0.1)
+    assert excess[1] < 0.006
+
+
+def test_steep_beaches_run_up_above_the_law():
+    """On the paper's steepest beach the long-beach law under-estimates: at H/d = 0.2 the exact linear run-up on
+    30 deg is 0.5513 (measured), 1.106 times Eq. 18's 0.4983; the excess grows with the slope (20 deg: 1.061)."""
+    ratio = [linear_runup(0.2, beta) / runup_law(0.2, beta) for beta in (20.0, 30.0)]
+    assert ratio[1] == pytest.approx(1.106, abs=0.002)
+    assert 1.0 < ratio[0] < ratio[1]
+
+
+def test_the_quadrature_is_converged():
+    """Doubling the wavenumber points per the integrand's finest scale changes R/d by under 1e-9 (the 1:19.85 beach,
+    whose Bessel functions oscillate fastest in k, and 20 deg)."""
+    for H_over_d, beta in ((0.3, np.degrees(np.arctan(1 / 19.85))), (0.1, 20.0)):
+        assert linear_runup(H_over_d, beta, per_scale=100) == pytest.approx(linear_runup(H_over_d, beta), rel=1e-9)
+
+
+@pytest.mark.parametrize("args, field", [((0.0, 20.0), "H_over_d"), ((0.2, 95.0), "beta_deg")])
+def test_bad_input_names_the_field(args, field):
+    with pytest.raises(ValueError, match=field):
+        linear_runup(*args)

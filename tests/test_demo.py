@@ -51,9 +51,11 @@ def test_water_nearly_at_rest_when_the_paddle_starts(demo):
 
 
 def test_runup_physical(demo):
-    """The run-up is positive and, for this non-breaking wave, below twice the run-up law (Eq. 18)."""
+    """The run-up is positive and, for this non-breaking wave, below twice the run-up law (Eq. 18); the summary
+    carries the exact linear theory beside the law, 9 % above it on the demo's 20 deg beach (0.2882 against 0.2639)."""
     _, s = demo
     assert 0.0 < s["R_over_D"] < 2 * s["runup_law_R_over_D"]
+    assert s["linear_theory_R_over_D"] / s["runup_law_R_over_D"] == pytest.approx(1.092, abs=0.002)
 
 
 def test_wave_speed_maximum(demo):

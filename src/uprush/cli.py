@@ -178,7 +178,8 @@ def _report(s: dict):
 
     typer.echo(
         f"  R/D = {f('R_over_D', '.4f')} (body of water {f('R_over_D_body', '.4f')}; run-up law "
-        f"{f('runup_law_R_over_D', '.4f')}) at t = {f('t_runup_s', '.3f')} s; "
+        f"{f('runup_law_R_over_D', '.4f')}, linear theory {f('linear_theory_R_over_D', '.4f')}) at t = "
+        f"{f('t_runup_s', '.3f')} s; "
         f"breaking: {s['breaking']}; u_max = {f('u_max', '.3f')} m/s; omega_max = {f('omega_max', '.1f')} 1/s"
     )
     typer.echo(f"  {s['steps']} steps in {f('wall_s', '.1f')} s, "

@@ -34,6 +34,7 @@ from . import case as case_mod
 from . import params as P
 from .breaking import BreakingDetector
 from .figures import paddle_figure
+from .linear_runup import linear_runup
 from .runup import RunupGauge, rest_referenced
 from .velocity_gradient import vorticity_magnitude
 
@@ -514,6 +515,7 @@ class Simulation:
             "particle_steps_per_s": (m.n_fluid + m.n_wall) * m.steps / self.wall_s if self.wall_s else 0.0,
             "wall_s_per_sim_s": self.wall_s / max(m.t, 1e-300),
             "runup_law_R_over_D": m.resolved.runup_law_R_over_D,
+            "linear_theory_R_over_D": linear_runup(self.case.wave.height_ratio, self.case.tank.beach_angle_deg),
             "numba_threads": self.threads,
             "caveats": (case_mod.caveats(self.case, m.resolved, end_time=m.t) if status == "completed" else [])
             + run_caveats,

@@ -55,7 +55,7 @@ from .runup import rest_referenced
 STUDY_FILE = "study.toml"
 TABLE_COLUMNS = [
     "label", "group", "realisation", "refined", "key", "status", "dim", "H_over_D", "beta_deg", "depth_m", "spacing_m", "viscosity", "n_fluid", "n_wall",
-    "R_over_D", "t_runup_s", "R_over_D_rest", "R_over_D_body", "shoreline_rest_offset_m", "runup_law_R_over_D", "u_max", "t_u_max_s", "omega_max", "t_omega_max_s", "breaking",
+    "R_over_D", "t_runup_s", "R_over_D_rest", "R_over_D_body", "shoreline_rest_offset_m", "runup_law_R_over_D", "linear_theory_R_over_D", "u_max", "t_u_max_s", "omega_max", "t_omega_max_s", "breaking",
     "t_break_s", "x_break_m", "break_strips_overturned", "break_strips_total", "wall_reflections", "steps", "sim_time_s", "wall_s", "wall_s_per_sim_s", "particle_steps_per_s", "error",
     "uprush_version", "uprush_commit",
 ]

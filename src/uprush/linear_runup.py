@@ -25,7 +25,7 @@ from scipy.special import j0, j1
 
 _K_MAX = 40.0       # k up to 40 gamma: Phi(k) / Phi(0) < 1e-25 there
 _PER_SCALE = 50     # wavenumber points per 1 / max(1 / gamma, X0), the integrand's finest scale
-_T_STEP = 0.25      # coarse scan of t in steps of 0.25 / gamma (the crest passes in ~4 / gamma) before the bounded maximisation
+_T_STEP = 0.25      # coarse scan of t in steps of 0.25 / gamma (the crest passes in ~4 / gamma), then maximised
 
 
 def _shoreline(H_over_d: float, cot_beta: float, per_scale: int):

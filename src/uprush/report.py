@@ -53,7 +53,9 @@ REST_NOTE = ("R/D is the shoreline particle's height above the nominal depth D (
              "from the paddle start (runs made before the gauge did so have both recomputed from the 0.01 s samples).")
 LINEAR_NOTE = ("'linear theory' is the maximum run-up of Synolakis (1987)'s exact linear solution for a solitary wave "
                "of height H at the toe of a plane beach joined to constant depth (``uprush.linear_runup``), which the "
-               "nonlinear shallow-water equations share for waves that do not break; Eq. 18 is its long-beach limit, "
+               "nonlinear shallow-water equations share for waves that do not break (H/D under Synolakis's run-up "
+               "breaking limit 0.8183 (cot β)^(-10/9): 0.12 on 10°, 0.27 on 20°, 0.44 on 30°; above it both "
+               "over-estimate); Eq. 18 is its long-beach limit, "
                "6 % under it on 20° and 11 % on 30° at H/D = 0.2. Both count from the still water and hold the wave's "
                "height at the toe to H, where the model's wave arrives somewhat lower (the decay along the tank).")
 BODY_NOTE = ("'body' counts only shoreline particles connected to the body of water (a piece of at least one "

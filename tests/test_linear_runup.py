@@ -37,6 +37,38 @@ def test_steep_beaches_run_up_above_the_law():
     assert 1.0 < ratio[0] < ratio[1]
 
 
+def _finite_difference_runup(H, beta_deg, dx):
+    """Maximum shoreline elevation of the same problem by a staggered-grid, leapfrog solution of the linear long-wave
+    equations eta_t + (h u)_x = 0, u_t + eta_x = 0 (units of d and sqrt(d/g); x seaward from the still shoreline, where
+    h = 0 stops the flux): an independent check of the integral, second order in dx."""
+    X0 = 1.0 / np.tan(np.radians(beta_deg))
+    gamma = np.sqrt(0.75 * H)
+    t0, duration = -X0 - 15.0 / gamma, 4.0 * X0 + 27.0 / gamma
+    n = int((X0 + 30.0 / gamma + duration + 10.0) / dx)
+    x_eta, x_u = (np.arange(n) + 0.5) * dx, np.arange(n + 1) * dx
+    h_u = np.minimum(x_u / X0, 1.0)
+    dt = 0.5 * dx
+    eta = H / np.cosh(gamma * (x_eta + t0)) ** 2  # the incident wave, travelling shoreward: u = -eta
+    u = -H / np.cosh(gamma * (x_u + t0 + 0.5 * dt)) ** 2
+    u[0] = u[-1] = 0.0
+    best = -np.inf
+    for _ in range(int(duration / dt)):
+        q = h_u * u
+        eta -= dt * (q[1:] - q[:-1]) / dx
+        u[1:-1] -= dt * (eta[1:] - eta[:-1]) / dx
+        best = max(best, 1.5 * eta[0] - 0.5 * eta[1])  # eta extrapolated to the shoreline
+    return best
+
+
+@pytest.mark.parametrize("H_over_d, beta", [(0.2, 30.0), (0.1, 20.0)])
+def test_the_integral_matches_a_finite_difference_solution(H_over_d, beta):
+    """The integral against the linear long-wave equations solved on a grid at dx = 0.05 and 0.025 d, Richardson
+    extrapolated (second order): within 1e-4 (measured 6e-6: 0.551311 against 0.551315 on 30 deg, 0.288158 against
+    0.288159 on 20 deg; the finer grid alone is 3e-4 and 4e-4 low)."""
+    coarse, fine = (_finite_difference_runup(H_over_d, beta, dx) for dx in (0.05, 0.025))
+    assert (4.0 * fine - coarse) / 3.0 == pytest.approx(linear_runup(H_over_d, beta), rel=1e-4)
+
+
 def test_the_quadrature_is_converged():
     """Doubling the wavenumber points per the integrand's finest scale changes R/d by under 1e-9 (the 1:19.85 beach,
     whose Bessel functions oscillate fastest in k, and 20 deg)."""

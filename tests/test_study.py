@@ -820,3 +820,27 @@ def test_power_fit_recovers_a_power_law():
     rows = [{"H_over_D": h, "R_over_D": 3.149 * h**0.51} for h in (0.3, 0.45, 0.6, 0.7)]
     a, b = power_fit(rows, "R_over_D")
     assert a == pytest.approx(3.149, rel=1e-10) and b == pytest.approx(0.51, rel=1e-10)
+
+
+def test_table2_keeps_its_columns_under_their_headers_with_realisations():
+    """Table 2 (``report.table2``): every row as long as the header, the paper's R/D, Eq. 18 and the linear theory
+    under their own headings whether or not a case has several realisations (which insert two columns)."""
+    from uprush import report
+    from uprush.linear_runup import linear_runup
+    from uprush.tank import runup_law
+
+    def row(hd, beta, n):
+        return dict(H_over_D=hd, beta_deg=beta, depth_m=0.4, spacing_m=0.02, R_over_D=0.5, R_over_D_rest=0.49,
+                    paper_R_over_D=0.6, breaking="none", status="done", realisations=n, realisations_planned=n,
+                    R_over_D_sd=0.01 if n > 1 else None)
+
+    for rows in ([row(0.2, 30.0, 1), row(0.3, 20.0, 1)], [row(0.2, 30.0, 3), row(0.3, 20.0, 1)]):
+        header, table, diffs = report.table2(rows)
+        assert all(len(t) == len(header) for t in table)
+        for r, t in zip(rows, table):
+            cell = dict(zip(header, t))
+            assert cell["paper R/D"] == 0.6 and cell["diff %"] == pytest.approx(100 * (0.5 - 0.6) / 0.6)
+            assert cell["law (Eq. 18)"] == runup_law(r["H_over_D"], r["beta_deg"])
+            assert cell["linear theory"] == linear_runup(r["H_over_D"], r["beta_deg"])
+        assert ("runs" in header) == (rows[0]["realisations_planned"] > 1)
+        assert [a for a, _ in diffs] == pytest.approx([100 / 6, 100 / 6])

@@ -12,12 +12,16 @@ gives the shoreline elevation, i.e. the run-up, of the incident wave eta_I(x, t)
 
 and for the solitary wave eta_I(x, 0) = H sech^2(gamma x), gamma = sqrt(3H/4), its Fourier
 transform Phi(k) = H k / (2 gamma^2 sinh(pi k / (2 gamma))).  The maximum over t is the maximum run-up;
-Synolakis showed that the nonlinear shallow-water equations give the same maximum, so this is the run-up
-of any non-breaking solitary wave of height H at the toe.  For a long beach (gamma X0 >> 1) the Bessel
-functions' asymptotic forms reduce it to the run-up law R/d = 2.831 sqrt(cot beta) (H/d)^(5/4) (Eq. 18 of
-Shadloo et al.); on steep beaches the exact integral lies above the law (+11 % on 30 deg at H/d = 0.2) and
-tends to the standing wave's 2H of a vertical wall (X0 -> 0).
+Synolakis showed that the nonlinear shallow-water equations give the same maximum for a wave that does not
+break (long waves without dispersion; H is the incident wave's height at the toe, without its reflection).
+For a long beach (gamma X0 >> 1) the Bessel functions' asymptotic forms reduce it to the run-up law
+R/d = 2.831 sqrt(cot beta) (H/d)^(5/4) (Eq. 18 of Shadloo et al.); on steep beaches the exact integral lies
+above the law (11 % above it on 30 deg at H/d = 0.2) and tends to the standing wave's 2H of a vertical wall
+(X0 -> 0).
 """
+
+from functools import lru_cache
+from math import ceil
 
 import numpy as np
 from scipy.optimize import minimize_scalar
@@ -25,6 +29,7 @@ from scipy.special import j0, j1
 
 _K_MAX = 40.0       # k up to 40 gamma: Phi(k) / Phi(0) < 1e-25 there
 _PER_SCALE = 50     # wavenumber points per 1 / max(1 / gamma, X0), the integrand's finest scale
+_MAX_CELLS = 2_000_000  # (t, k) products evaluated at once: 32 MB of complex numbers
 _T_STEP = 0.25      # coarse scan of t in steps of 0.25 / gamma (the crest passes in ~4 / gamma), then maximised
 
 
@@ -48,9 +53,11 @@ def _shoreline(H_over_d: float, cot_beta: float, per_scale: int):
         """R(t): the real integrand over k >= 0 twice (Phi(-k) and the transfer function are conjugates)."""
         return 4.0 * np.real(np.exp(-1j * np.outer(np.atleast_1d(t), k)) @ f)
 
+    runup.size = n
     return gamma, runup
 
 
+@lru_cache(maxsize=4096)
 def linear_runup(H_over_d: float, beta_deg: float, per_scale: int = _PER_SCALE) -> float:
     """Maximum run-up R/d of a solitary wave of height H/d on a plane beach of angle beta_deg (0 < beta <= 90)
     joined to constant depth d: the maximum over time of Synolakis's exact linear shoreline elevation."""
@@ -62,7 +69,8 @@ def linear_runup(H_over_d: float, beta_deg: float, per_scale: int = _PER_SCALE) 
     gamma, runup = _shoreline(H_over_d, cot_beta, per_scale)
     # the crest reaches the toe at t = -X0 and the shoreline a travel time 2 X0 later: scan generously around it
     t = np.arange(-cot_beta - 12.0 / gamma, 3.0 * cot_beta + 12.0 / gamma, _T_STEP / gamma)
-    r = np.concatenate([runup(chunk) for chunk in np.array_split(t, max(1, t.size // 256))])
+    per_chunk = max(1, _MAX_CELLS // runup.size)
+    r = np.concatenate([runup(chunk) for chunk in np.array_split(t, ceil(t.size / per_chunk))])
     i = int(np.argmax(r))
     best = minimize_scalar(lambda s: -runup(s)[0], bounds=(t[max(i - 1, 0)], t[min(i + 1, t.size - 1)]),
                            method="bounded", options={"xatol": 1e-6 / gamma})

@@ -52,11 +52,12 @@ REST_NOTE = ("R/D is the shoreline particle's height above the nominal depth D (
              "floats where the wall force carries its weight): the difference is a resolution error. Both count "
              "from the paddle start (runs made before the gauge did so have both recomputed from the 0.01 s samples).")
 LINEAR_NOTE = ("'linear theory' is the maximum run-up of Synolakis (1987)'s exact linear solution for a solitary wave "
-               "of height H at the toe of a plane beach joined to constant depth (``uprush.linear_runup``), which the "
-               "nonlinear shallow-water equations share for waves that do not break (H/D under Synolakis's run-up "
+               "of height H at the toe of a plane beach joined to constant depth (``uprush.linear_runup``), the "
+               "maximum the nonlinear shallow-water equations (long waves, no dispersion) also give for waves that "
+               "do not break (H/D under Synolakis's run-up "
                "breaking limit 0.8183 (cot β)^(-10/9): 0.12 on 10°, 0.27 on 20°, 0.44 on 30°; above it both "
                "over-estimate); Eq. 18 is its long-beach limit, "
-               "6 % under it on 20° and 11 % on 30° at H/D = 0.2. Both count from the still water and hold the wave's "
+               "which it exceeds by 6 % on 20° and 11 % on 30° at H/D = 0.2. Both count from the still water and hold the wave's "
                "height at the toe to H, where the model's wave arrives somewhat lower (the decay along the tank).")
 BODY_NOTE = ("'body' counts only shoreline particles connected to the body of water (a piece of at least one "
              "full kernel support, 21 particles in 2-D and 73 in 3-D): a run-up film thinner than a particle breaks "
@@ -305,10 +306,10 @@ def convergence(s: _Study, out: Path, vfolder) -> str:
 
 # -- parameter ---------------------------------------------------------------
 
-def parameter(s: _Study, out: Path, vfolder) -> str:
-    md = [f"## Parameter study (Table 2, Figs 3-5), {s.tag}", "", s.status_line(), ""]
-    t2 = [r for r in s.rows if r.get("paper_R_over_D") is not None]
-    table, diffs = [], []  # diffs: (|diff|, breaks in the washback)
+def table2(t2) -> tuple[list, list, list]:
+    """Table 2's rows (the cases with the paper's R/D): header, table and, for the cases of the acceptance set
+    (``_in_acceptance_set``), (|diff| in %, breaks in the washback)."""
+    table, diffs = [], []
     for r in t2:
         h_dx = _h_over_dx(r)
         d = _rel(r["R_over_D"], r["paper_R_over_D"]) if r["status"] == "done" else None
@@ -321,6 +322,13 @@ def parameter(s: _Study, out: Path, vfolder) -> str:
               "linear theory", "breaking", "status"]
     _spread_columns(header, table, t2, 6, [("runs", lambda _, r: r["realisations"]),
                                            ("R/D sd", lambda _, r: r.get("R_over_D_sd"))])
+    return header, table, diffs
+
+
+def parameter(s: _Study, out: Path, vfolder) -> str:
+    md = [f"## Parameter study (Table 2, Figs 3-5), {s.tag}", "", s.status_line(), ""]
+    t2 = [r for r in s.rows if r.get("paper_R_over_D") is not None]
+    header, table, diffs = table2(t2)
     md.append(_md_table(header, table))
     md += ["", REST_NOTE, "", LINEAR_NOTE]
     if diffs:
@@ -336,10 +344,12 @@ def parameter(s: _Study, out: Path, vfolder) -> str:
     extra = [r for r in s.done if r.get("paper_R_over_D") is None]
     if extra:
         md += ["", "Cases beyond Table 2 (breaking waves, other beaches):", ""]
-        md.append(_md_table(["case", "H/D", "β (°)", "H/Δ", "R/D", "R/D body", "law (Eq. 18)", "breaking"],
+        md.append(_md_table(["case", "H/D", "β (°)", "H/Δ", "R/D", "R/D body", "law (Eq. 18)", "linear theory",
+                             "breaking"],
                             [[r["label"], r["H_over_D"], r["beta_deg"], _h_over_dx(r),
                               r["R_over_D"], r["R_over_D_body"], runup_law(r["H_over_D"], r["beta_deg"]),
-                              r["breaking"]] for r in sorted(extra, key=lambda r: (r["beta_deg"], r["H_over_D"]))]))
+                              linear_runup(r["H_over_D"], r["beta_deg"]), r["breaking"]]
+                             for r in sorted(extra, key=lambda r: (r["beta_deg"], r["H_over_D"]))]))
     if s.plan.skipped:
         timed = forecast.rate([(r, s.case_of(r).case) for r in s.runs if r["status"] == "done"])
         md += ["", "Skipped (not resolvable at this spacing; the cost of resolving each is estimated as `uprush study "
@@ -480,7 +490,7 @@ def _fig3(s, out):
         if pp:
             ax.plot(*zip(*pp), "s", mfc="none", color=c)
         ax.plot(hd, runup_law(hd, b), "-", color=c, lw=0.8)
-        ax.plot(hd[::8], [linear_runup(h, b) for h in hd[::8]], "--", color=c, lw=0.8)
+        ax.plot(hd[::11], [linear_runup(h, b) for h in hd[::11]], "--", color=c, lw=0.8)
     ax.set_xlabel("H/D")
     ax.set_ylabel("R/D")
     ax.set_ylim(0, None)

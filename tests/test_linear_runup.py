@@ -80,3 +80,19 @@ def test_the_quadrature_is_converged():
 def test_bad_input_names_the_field(args, field):
     with pytest.raises(ValueError, match=field):
         linear_runup(*args)
+
+
+def test_show_resolved_prints_the_theory_beside_the_law():
+    """`uprush show CASE --resolved` prints the derived numbers of a case, the run-up law's R/D and the exact linear
+    theory's among them (the demo's wave on a 30 deg beach)."""
+    import json
+
+    from typer.testing import CliRunner
+
+    from uprush.cli import app
+
+    result = CliRunner().invoke(app, ["show", "demo", "--resolved", "--set", "tank.beach_angle_deg=30"])
+    assert result.exit_code == 0, result.output
+    derived = json.loads(result.output[result.output.rindex("\n{"):])
+    assert derived["linear_theory_R_over_D"] == pytest.approx(linear_runup(0.1, 30.0), rel=1e-12)
+    assert derived["runup_law_R_over_D"] == pytest.approx(runup_law(0.1, 30.0), rel=1e-12)

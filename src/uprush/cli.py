@@ -352,7 +352,9 @@ def show(
         c, derived = _load(case, set_)
         typer.echo(c.to_toml())
         if resolved:
-            typer.echo(json.dumps(derived.as_dict(), indent=2, default=float))
+            from .linear_runup import linear_runup
+            theory = {"linear_theory_R_over_D": linear_runup(c.wave.height_ratio, c.tank.beach_angle_deg)}
+            typer.echo(json.dumps({**derived.as_dict(), **theory}, indent=2, default=float))
 
 
 if __name__ == "__main__":

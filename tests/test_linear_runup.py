@@ -4,7 +4,7 @@ two limits: the run-up law (Eq. 18) on a long beach and the standing wave of a v
 import numpy as np
 import pytest
 
-from uprush.linear_runup import linear_runup
+from uprush.linear_runup import _shoreline, linear_runup
 from uprush.tank import runup_law
 
 
@@ -33,7 +33,7 @@ def test_steep_beaches_run_up_above_the_law():
     """On the paper's steepest beach the long-beach law under-estimates: at H/d = 0.2 the exact linear run-up on
     30 deg is 0.5513 (measured), 1.106 times Eq. 18's 0.4983; the excess grows with the slope (20 deg: 1.061)."""
     ratio = [linear_runup(0.2, beta) / runup_law(0.2, beta) for beta in (20.0, 30.0)]
-    assert ratio[1] == pytest.approx(1.106, abs=0.002)
+    assert ratio[1] == pytest.approx(1.106, abs=0.002)  # a regression value, checked by the finite-difference test
     assert 1.0 < ratio[0] < ratio[1]
 
 
@@ -73,7 +73,20 @@ def test_the_quadrature_is_converged():
     """Doubling the wavenumber points per the integrand's finest scale changes R/d by under 1e-9 (the 1:19.85 beach,
     whose Bessel functions oscillate fastest in k, and 20 deg)."""
     for H_over_d, beta in ((0.3, np.degrees(np.arctan(1 / 19.85))), (0.1, 20.0)):
-        assert linear_runup(H_over_d, beta, per_scale=100) == pytest.approx(linear_runup(H_over_d, beta), rel=1e-9)
+        assert linear_runup(H_over_d, beta, per_scale=50) == pytest.approx(linear_runup(H_over_d, beta), rel=1e-9)
+
+
+@pytest.mark.parametrize("H_over_d, beta", [(0.2, 30.0), (0.1, 20.0), (0.3, float(np.degrees(np.arctan(1 / 19.85))))])
+def test_the_time_scan_finds_the_maximum(H_over_d, beta):
+    """A scan of R(t) 12.5 times denser (steps of 0.02 / gamma) and over twice the window finds no maximum above
+    the coarse scan and its refinement (1e-9), nor one more than 1e-4 below: the later peaks are the toe's weaker
+    reflections."""
+    cot = 1.0 / np.tan(np.radians(beta))
+    runup, gamma, _ = _shoreline(H_over_d, cot, 25)
+    t = np.arange(-2.0 * cot - 24.0 / gamma, 6.0 * cot + 24.0 / gamma, 0.02 / gamma)
+    dense = max(runup(chunk).max() for chunk in np.array_split(t, t.size // 200 + 1))
+    assert dense <= linear_runup(H_over_d, beta) * (1.0 + 1e-9)
+    assert dense == pytest.approx(linear_runup(H_over_d, beta), rel=1e-4)
 
 
 @pytest.mark.parametrize("args, field", [((0.0, 20.0), "H_over_d"), ((0.2, 95.0), "beta_deg")])

@@ -280,7 +280,8 @@ def test_results_of_an_older_version_are_found_by_their_case(four, on_cluster, t
 
 def test_wave_extremes_of_an_older_summary_are_taken_after_the_paddle_start(four, on_cluster, tmp_path):
     """Summaries written before 0.5.5 took u_max and omega_max over the settling too; the table takes them
-    from the samples after the paddle start instead, as a summary of now does."""
+    from the samples after the paddle start instead, as a summary of now does (and the exact linear run-up,
+    which summaries carry since 0.5.32, from the case)."""
     import shutil
 
     import pandas as pd
@@ -291,14 +292,14 @@ def test_wave_extremes_of_an_older_summary_are_taken_after_the_paddle_start(four
     for d in (old / "cases").iterdir():
         f = d / "summary.json"
         s = json.loads(f.read_text())
-        for k in ("u_max_settling", "omega_max_settling"):
+        for k in ("u_max_settling", "omega_max_settling", "linear_theory_R_over_D"):
             del s[k]
         s["u_max"] = s["omega_max"] = 99.0  # what a start-up splash would have left
         f.write_text(json.dumps(s))
     (old / "table.parquet").unlink()
     res = CliRunner().invoke(app, ["study", str(four), "--out", str(old), "--no-progress"])
     assert res.exit_code == 0, res.output
-    cols = ["label", "u_max", "t_u_max_s", "omega_max", "t_omega_max_s"]
+    cols = ["label", "u_max", "t_u_max_s", "omega_max", "t_omega_max_s", "linear_theory_R_over_D"]
     new = pd.read_parquet(old / "table.parquet")[cols].sort_values("label").reset_index(drop=True)
     now = pd.read_parquet(out / "table.parquet")[cols].sort_values("label").reset_index(drop=True)
     pd.testing.assert_frame_equal(new, now, rtol=1e-12)

@@ -52,13 +52,13 @@ REST_NOTE = ("R/D is the shoreline particle's height above the nominal depth D (
              "floats where the wall force carries its weight): the difference is a resolution error. Both count "
              "from the paddle start (runs made before the gauge did so have both recomputed from the 0.01 s samples).")
 LINEAR_NOTE = ("'linear theory' is the maximum run-up of Synolakis (1987)'s exact linear solution for a solitary wave "
-               "of height H at the toe of a plane beach joined to constant depth (``uprush.linear_runup``), the "
-               "maximum the nonlinear shallow-water equations (long waves, no dispersion) also give for waves that "
-               "do not break (H/D under Synolakis's run-up "
-               "breaking limit 0.8183 (cot β)^(-10/9): 0.12 on 10°, 0.27 on 20°, 0.44 on 30°; above it both "
-               "over-estimate); Eq. 18 is its long-beach limit, "
-               "which it exceeds by 6 % on 20° and 11 % on 30° at H/D = 0.2. Both count from the still water and hold the wave's "
-               "height at the toe to H, where the model's wave arrives somewhat lower (the decay along the tank).")
+               "of height H at the toe of a plane beach joined to constant depth (``uprush.linear_runup``; long waves, "
+               "no dispersion). It holds for waves that do not break (H/D under Synolakis's run-up breaking limit "
+               "0.8183 (cot β)^(-10/9): 0.12 on 10°, 0.27 on 20°, 0.44 on 30°); on a long plane beach Synolakis "
+               "showed that the nonlinear shallow-water equations give the same maximum, on the steep beaches with "
+               "their toe that is assumed. Eq. 18 is its long-beach limit, which it exceeds by 6 % on 20° and 11 % on "
+               "30° at H/D = 0.2. Both count from the still water and hold the wave's height at the toe to H, where "
+               "the model's wave arrives somewhat lower (the decay along the tank).")
 BODY_NOTE = ("'body' counts only shoreline particles connected to the body of water (a piece of at least one "
              "full kernel support, 21 particles in 2-D and 73 in 3-D): a run-up film thinner than a particle breaks "
              "into beads of a few particles that pass the paper's neighbour test and slide on up the beach; where the "
@@ -490,11 +490,12 @@ def _fig3(s, out):
         if pp:
             ax.plot(*zip(*pp), "s", mfc="none", color=c)
         ax.plot(hd, runup_law(hd, b), "-", color=c, lw=0.8)
-        ax.plot(hd[::11], [linear_runup(h, b) for h in hd[::11]], "--", color=c, lw=0.8)
+        below = np.linspace(0.01, min(runup_breaking_limit(b), hd[-1]), 10)  # where the theory holds
+        ax.plot(below, [linear_runup(h, b) for h in below], "--", color=c, lw=0.8)
     ax.set_xlabel("H/D")
     ax.set_ylabel("R/D")
     ax.set_ylim(0, None)
-    ax.legend(fontsize=7, title="filled: uprush, open: paper;\nlines: Eq. 18, dashed: linear theory", title_fontsize=7)
+    ax.legend(fontsize=7, title="filled: uprush, open: paper;\nlines: Eq. 18, dashed: linear theory\n(to the run-up breaking limit)", title_fontsize=7)
     ax.set_title(f"Fig. 3: run-up vs wave height ({s.tag})", fontsize=10)
     return _save(fig, out / f"fig3_runup_{s.slug}.png")
 

@@ -50,6 +50,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from . import __version__, breaking, diagnostics, output, rundir
 from . import case as case_mod
+from .linear_runup import linear_runup
 from .runup import rest_referenced
 
 STUDY_FILE = "study.toml"
@@ -515,6 +516,8 @@ def row(p: PlannedCase, d: Path) -> dict:
     for k in TABLE_COLUMNS:
         if k not in r:
             r[k] = s.get(k)
+    if s and r["linear_theory_R_over_D"] is None:  # a summary from before 0.5.32
+        r["linear_theory_R_over_D"] = linear_runup(c.wave.height_ratio, c.tank.beach_angle_deg)
     made = s.get("uprush") or {}
     r["uprush_version"], r["uprush_commit"] = made.get("version"), made.get("commit")
     r["threads"] = (s.get("numba_threads") or [None])[-1]  # of the run's last leg (recorded since 0.5.11)

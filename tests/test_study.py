@@ -637,12 +637,20 @@ def test_against_law_divides_by_eq18_per_beach():
     md = "\n".join(report.against_law(rows))
     line = next(ln for ln in md.splitlines() if ln.startswith("| 30 "))
     assert "| 0.4 | 0.1 0.2 | 1 | 0.9 | 1.1 | 1.2 | 1.1 | 1.3 |" in line
-    # then model and paper over the exact linear theory (uprush.linear_runup), the mean of the two cases' ratios
+    # then model and paper over the exact linear theory (uprush.linear_runup), the mean of the two cases' ratios:
+    # both are under the run-up breaking limit on 30 deg (0.444)
     exact = [linear_runup(0.1, 30.0), linear_runup(0.2, 30.0)]
     model = np.mean([1.1 * runup_law(0.1, 30.0) / exact[0], 0.9 * law / exact[1]])
     paper = np.mean([1.1 * runup_law(0.1, 30.0) / exact[0], 1.3 * law / exact[1]])
-    assert line.endswith(f"| 1.3 | {model:.4g} | {paper:.4g} |")
+    assert line.endswith(f"| 1.3 | 0.1 0.2 | {model:.4g} | {paper:.4g} |")
     assert report.against_law(rows[2:]) == []
+    # on 10 deg the limit is 0.119: H/D 0.2 counts against the law, not against the theory
+    mild = [dict(r, beta_deg=10.0, R_over_D=0.5, paper_R_over_D=0.6) for r in rows[:2]]
+    line = next(ln for ln in "\n".join(report.against_law(mild)).splitlines() if ln.startswith("| 10 "))
+    assert line.startswith("| 10 | 0.4 | 0.1 0.2 |")
+    assert line.endswith(f"| 0.1 | {0.5 / linear_runup(0.1, 10.0):.4g} | {0.6 / linear_runup(0.1, 10.0):.4g} |")
+    steep = [dict(r, beta_deg=10.0, H_over_D=0.2) for r in rows[:1]]
+    assert "\n".join(report.against_law(steep)).splitlines()[-1].endswith("| – | – | – |")
 
 
 def test_growth_exponent_fits_each_beach_and_the_lab():

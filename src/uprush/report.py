@@ -379,24 +379,29 @@ def _unbroken_by_beach(rows) -> list[tuple[tuple, list]]:
 def against_law(rows) -> list[str]:
     """The model and the paper against theory: for each beach and depth, the mean ratio of R/D to the run-up law
     (Eq. 18, Synolakis 1987, for non-breaking waves) and to the exact linear theory it approximates
-    (``linear_runup``) over the Table 2 cases that do not break during run-up; Markdown lines (none without such
-    cases)."""
+    (``linear_runup``) over the Table 2 cases that do not break during run-up, the latter only where the theory
+    holds, under Synolakis's run-up breaking limit (Eq. 20); Markdown lines (none without such cases)."""
     table = []
     for (beta, depth), rs in _unbroken_by_beach(rows):
         law = np.array([runup_law(r["H_over_D"], beta) for r in rs])
-        exact = np.array([linear_runup(r["H_over_D"], beta) for r in rs])
         model = np.array([r["R_over_D"] for r in rs])
         paper = np.array([r["paper_R_over_D"] for r in rs])
+        held = [r for r in rs if r["H_over_D"] < runup_breaking_limit(beta)]
+        exact = np.array([linear_runup(r["H_over_D"], beta) for r in held])
+        theory = [" ".join(f"{r['H_over_D']:g}" for r in held) or "–",
+                  np.mean([r["R_over_D"] for r in held] / exact) if held else "–",
+                  np.mean([r["paper_R_over_D"] for r in held] / exact) if held else "–"]
         table.append([beta, depth, " ".join(f"{r['H_over_D']:g}" for r in rs), (model / law).mean(),
                       (model / law).min(), (model / law).max(), (paper / law).mean(), (paper / law).min(),
-                      (paper / law).max(), (model / exact).mean(), (paper / exact).mean()])
+                      (paper / law).max(), *theory])
     if not table:
         return []
     return ["", "Against the run-up law (Eq. 18), which holds for waves that do not break during run-up, and the exact "
             "linear theory it approximates for long beaches (Synolakis 1987; above the law on steep beaches): R/D "
-            "divided by each, per beach and depth.", "",
+            "divided by each, per beach and depth; by the theory only the cases under its run-up breaking limit "
+            "(Eq. 20), where it holds.", "",
             _md_table(["β (°)", "D (m)", "H/D", "model / law, mean", "min", "max", "paper / law, mean", "min", "max",
-                       "model / linear theory, mean", "paper / linear theory, mean"], table)]
+                       "H/D under Eq. 20", "model / linear theory, mean", "paper / linear theory, mean"], table)]
 
 
 def growth(rows, lab) -> list[str]:
@@ -494,7 +499,8 @@ def _fig3(s, out):
         ax.plot(below, [linear_runup(h, b) for h in below], "--", color=c, lw=0.8)
     ax.set_xlabel("H/D")
     ax.set_ylabel("R/D")
-    ax.set_ylim(0, None)
+    measured = [r["R_over_D"] for r in s.done] + [r["paper_R_over_D"] for r in s.rows if r.get("paper_R_over_D")]
+    ax.set_ylim(0, 1.25 * max(measured, default=1.0))  # the runs, not the law's curves far beyond them on mild beaches
     ax.legend(fontsize=7, title="filled: uprush, open: paper;\nlines: Eq. 18, dashed: linear theory\n(to the run-up breaking limit)", title_fontsize=7)
     ax.set_title(f"Fig. 3: run-up vs wave height ({s.tag})", fontsize=10)
     return _save(fig, out / f"fig3_runup_{s.slug}.png")

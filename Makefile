@@ -16,7 +16,8 @@ setup: $(BIN)/uprush
 demo: setup          ## set up and run the 2-D demo case into runs/demo
 	$(BIN)/uprush run demo --out runs/demo
 
-test: setup          ## set up and run the test suite
+test: setup          ## set up, lint (ruff) and run the test suite
+	$(BIN)/ruff check src tests benchmarks
 	$(BIN)/python -m pytest -q
 
 bench: setup         ## 3-D throughput benchmark (particle-steps/s, pair interactions/s)

@@ -77,7 +77,8 @@ def bench(model_name, threads, steps, name, walls):
         f"{walls:15s} {model_name:10s} threads={threads}  particles={n} ({m.n_fluid} fluid + {m.n_wall} wall)  "
         f"{el / steps * 1e3:7.1f} ms/step  {n * steps / el / 1e6:6.3f} M particle-steps/s  "
         f"{2 * pairs * steps / el / 1e6:6.1f} M pair-interactions/s  "
-        f"{el / steps / dt_wave:7.0f} s wall per simulated s  {steps / max(m.rebuilds - builds, 1):4.1f} steps per list  "
+        f"{el / steps / dt_wave:7.0f} s wall per simulated s  "
+        f"{steps / max(m.rebuilds - builds, 1):4.1f} steps per list  "
         f"peak RSS {rss / n:6.0f} B/particle  gauges {gauge_ms:5.2f} ms/step",
         flush=True,
     )

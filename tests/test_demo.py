@@ -77,7 +77,8 @@ def test_runup_peaks_after_the_crest_reaches_the_shoreline(demo):
     arrival (measured 8.23 s).  The wave slows in the shallow water on the beach, so the arrival is a lower bound."""
     _, s = demo
     c, r = s["case"], s["resolved"]
-    climb = case.climb_time(c["wave"]["height_ratio"], c["tank"]["depth"], c["tank"]["beach_angle_deg"], c["physics"]["g"])
+    climb = case.climb_time(c["wave"]["height_ratio"], c["tank"]["depth"], c["tank"]["beach_angle_deg"],
+                            c["physics"]["g"])
     assert r["wave_arrival"] < s["t_runup_s"] < r["wave_arrival"] + 2 * climb
     assert s["caveats"] == []
 

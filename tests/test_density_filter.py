@@ -46,7 +46,8 @@ def test_particle_scale_noise_is_removed(dim):
     out = np.empty_like(rho)
     shepard_density(pos, rho, *rows, prm, 0.0, out)
     lo, hi = pos.min(axis=0) + 0.06, pos.max(axis=0) - 0.06
-    inner = np.all((pos >= lo) | (np.ptp(pos, axis=0) == 0), axis=1) & np.all((pos <= hi) | (np.ptp(pos, axis=0) == 0), axis=1)
+    inner = (np.all((pos >= lo) | (np.ptp(pos, axis=0) == 0), axis=1)
+             & np.all((pos <= hi) | (np.ptp(pos, axis=0) == 0), axis=1))
     assert inner.sum() > 10
     amplitude = np.abs(out[inner] - 1000.0).max()
     assert amplitude < 0.2 * 10.0

@@ -62,7 +62,8 @@ def _spray_pair(model, rho_ratio):
 
 def test_compressed_spray_is_given_the_air_pressure_and_falls_freely(tiny_case):
     """A spray pair at 1.3 rho0 (p = 5.3 B, which would throw the two apart at ~c0) has rho0 after the step, so the
-    next evaluation gives it gravity alone: a = (0, 0, -g) to round-off (at rest, p = 0, no neighbour but each other)."""
+    next evaluation gives it gravity alone: a = (0, 0, -g) to round-off
+    (at rest, p = 0, no neighbour but each other)."""
     model = Model(case.Case.model_validate(tiny_case))
     ids = _spray_pair(model, 1.3)
     model.evaluate(model.pos, model.vel, model.rho, model.t)

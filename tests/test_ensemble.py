@@ -60,7 +60,8 @@ def test_a_realisations_shift_grows_while_the_water_settles():
 
 
 def _row(label, k, status="done", R=None, breaking="none", group=None):
-    return {"label": label if k == 0 else f"{label}_r{k}", "group": group or label, "realisation": k, "key": f"{label}{k}",
+    return {"label": label if k == 0 else f"{label}_r{k}", "group": group or label, "realisation": k,
+            "key": f"{label}{k}",
             "status": status, "R_over_D": R, "u_max": None if R is None else 2 * R, "breaking": breaking,
             "spacing_m": 0.01}
 
@@ -78,7 +79,8 @@ def test_merge_gives_the_mean_and_spread_of_the_finished_realisations():
     assert a["breaking"] == "none" and a["breaking_votes"] == {"none": 2, "washback": 1}
     assert ensemble.standard_error(a) == pytest.approx(0.01 / math.sqrt(3))
     assert a["x_break_m"] is None and b["x_break_m"] == 2.7  # one run's breaking place: kept for a single finished run
-    assert b["status"] == "done" and b["realisations"] == 1 and b["realisations_failed"] == 1 and b["R_over_D_sd"] is None
+    assert (b["status"] == "done" and b["realisations"] == 1 and b["realisations_failed"] == 1
+            and b["R_over_D_sd"] is None)
     assert ensemble.standard_error(b) is None and ensemble.difference_error(a, b) is None
     assert c["status"] == "running" and c["realisations"] == 0
     # d: s = 0.04 / sqrt 2, standard error s / sqrt 2 = 0.02

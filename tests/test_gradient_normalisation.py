@@ -28,7 +28,8 @@ def _pressure_acceleration(dim: int, grad_alpha_over_alpha: float) -> float:
     no_walls = (np.zeros(m, dtype=np.int64), np.zeros(m, dtype=np.int64), np.zeros(1, dtype=np.int32))
     build_rates("laminar", None)(
         pos, np.zeros((m, 3)), np.full(m, RHO0), pr, np.zeros((m, 6)), *upper,
-        np.zeros((1, 3)), np.zeros((1, 3)), np.zeros(1), np.zeros(1), *no_walls, prm, np.empty((1, m, 5)), drho, acc, nnb,
+        np.zeros((1, 3)), np.zeros((1, 3)), np.zeros(1), np.zeros(1), *no_walls,
+        prm, np.empty((1, m, 5)), drho, acc, nnb,
     )
     centre = np.argmin(((pos - pos.mean(axis=0)) ** 2).sum(axis=1))
     return float(acc[centre, 2])

@@ -64,7 +64,8 @@ def test_rms_error_counts_a_lab_tongue_the_model_does_not_reach():
 def test_secondary_profiles_are_read_in_the_lab_frame():
     """The digitised H/d = 0.28 profiles (Basilisk's beach.c; shared/validation) come in the frame of the NTHMP
     files, x/d from the initial shoreline positive offshore: at t* = 10 the wave, on the lower beach (between the
-    shoreline, x/d = 0, and the toe, 19.85), has its crest at H/d = 0.28 within 0.01 d, and by t* = 40-45 its tongue has run up
+    shoreline, x/d = 0, and the toe, 19.85), has its crest at H/d = 0.28 within 0.01 d,
+    and by t* = 40-45 its tongue has run up
     the beach (x/d < 0) to 0.40-0.50 d above still water (the snapshots reach 0.425 d; the lab's maximum run-up of
     waves of H/d 0.26-0.30 is 0.49-0.55 d, synolakis1987_runup_cot19.85.csv, between the snapshots)."""
     from uprush import validation

@@ -22,7 +22,8 @@ CONFIGS = {
 def wave_run(request):
     """The wave on the default MK walls, and on Adami walls with h = 1.5 dx (lattice SPH gradient within 0.3 %), after
     the default settling wait (3 s, the paper's; after the 0.3 s of 0.5.17 and before, realisation 0's crest at 5 D
-    read 0.896 H above D, against 0.920 H after 3 s); the Adami run, not the default configuration, is marked slow (6 min of the suite's 36
+    read 0.896 H above D, against 0.920 H after 3 s); the Adami run, not the default configuration, is marked slow
+    (6 min of the suite's 36
     on the slow day of 0.5.5) and runs in `make validate`."""
     gauges = [4 * D, 5 * D, 8 * D]
     c = case.from_dict({
@@ -87,7 +88,8 @@ def test_kinetic_energy(wave_run):
     metre here, within 15 %: the amplitude test's 10 % of H carried through E ~ H^(3/2).  (The potential energy is no
     test: the paddle's volume, lifted from D/2 to D, adds rho0 g V D / 2 = 40 J to the wave's 5.4 J, and the surface
     settling 1 mm changes it by 3 J.)  Measured (0.5.18, after 3 s of settling): MK, realisations 0-3, 4.90, 5.03, 5.02,
-    4.98 J; Adami at h = 1.5 dx 5.48 J (0.008 J of it left from the settling).  After 0.5.17's 0.3 s: MK 5.08 J, 0.38 J of
+    4.98 J; Adami at h = 1.5 dx 5.48 J (0.008 J of it left from the settling).
+    After 0.5.17's 0.3 s: MK 5.08 J, 0.38 J of
     it the settling's."""
     model, rows, header = wave_run
     c = model.case

@@ -37,9 +37,11 @@ KNOWN_HYDROSTATIC = {
                        "per column, not 20: 14 particles have crept onto the beach (the bed row's drift up the slope, "
                        "uprush.boundary), 10 of them above the still-water line, the shoreline 1 dx above it; and a "
                        "column's 20 particles span 18.7 dx, not 19 (gaps 0.93-0.98 dx in its lower half, 1.19 dx "
-                       "under its top particle). With tank.beach_layer = fitted (0.5.23) the surface sits at D - dx/2 and the "
+                       "under its top particle). "
+                       "With tank.beach_layer = fitted (0.5.23) the surface sits at D - dx/2 and the "
                        "layer means are within 0.5 % from 3 dx down, but single particles 2.5-3.5 dx under the surface "
-                       "read up to 6.3 % off, the bottom two layers +3-4.8 % (kernel average), the piston column +5.9 %",
+                       "read up to 6.3 % off, the bottom two layers +3-4.8 % (kernel average), "
+                       "the piston column +5.9 %",
     "monaghan-kajtar-unnormalised": "MK walls without the normalisation: the bottom layer +3.6 % (worst 8 %), the "
                                     "lattice gradient's 1/f = 1.027 on top of the surface sitting 0.3 dx low",
     "adami": "the lattice cut dx/2 from the beach lacks 1.85 % of the water: the surface sinks 0.23 dx and the "

@@ -123,7 +123,8 @@ def test_forecast_times_the_pending_cases_by_the_finished_ones(four, on_cluster,
     *gone, kept = plan.cases  # three to run, timed by the one left
     for p in gone:
         shutil.rmtree(study.case_dir(part, p))
-    rate = study.estimated_cost(kept.case) / json.loads((study.case_dir(part, kept) / "summary.json").read_text())["wall_s"]
+    rate = (study.estimated_cost(kept.case)
+            / json.loads((study.case_dir(part, kept) / "summary.json").read_text())["wall_s"])
     a, b, c = sorted((study.estimated_cost(p.case) / rate for p in gone), reverse=True)
     stamps = {p: p.stat().st_mtime_ns for p in part.rglob("*")}
     res = CliRunner().invoke(app, ["study", str(four), "--out", str(part), "--forecast", "--workers", "1"])
@@ -233,7 +234,8 @@ def test_resolve_runs_the_unresolved_case_in_the_same_store(tmp_path):
     res = CliRunner().invoke(app, ["study", str(path), "--out", str(out), "--only", "HD0.09", "--no-progress"])
     assert res.exit_code == 0 and "1 done already, 0 to run" in res.output, res.output
     report = (out / "report" / "report.md").read_text()
-    assert "1 run at the spacing that resolves them, finer than the study's (--resolve): HD0.09 at Δ = 0.018 m" in report
+    assert ("1 run at the spacing that resolves them, finer than the study's (--resolve): HD0.09 at Δ = 0.018 m"
+            in report)
 
 
 def test_forecast_schedule_threads_and_interrupted_cases(four, tmp_path):
@@ -249,7 +251,8 @@ def test_forecast_schedule_threads_and_interrupted_cases(four, tmp_path):
     spec, where = study.load(four)
     p = study.plan(spec, 2, where).cases[0]
     cost = study.estimated_cost(p.case)
-    rows = [({"status": "done", "wall_s": cost / r, "threads": t}, p.case) for r, t in ((1.0, 1), (3.0, 2), (2.0, None))]
+    rows = [({"status": "done", "wall_s": cost / r, "threads": t}, p.case)
+            for r, t in ((1.0, 1), (3.0, 2), (2.0, None))]
     assert forecast.rate(rows) == (2.0, 3)
     assert forecast.rate(rows, threads=1) == (1.5, 2)  # the case of 2 threads left out; None: not recorded
     d = study.case_dir(tmp_path, p)
@@ -619,13 +622,15 @@ def test_froude_similarity_pairs_cases_that_differ_only_in_depth():
 
 
 def test_against_law_divides_by_eq18_per_beach():
-    """Each beach's (and depth's) mean R/D / law (Eq. 18: 2.831 sqrt(cot beta) (H/D)^1.25) for model and paper; a case that
+    """Each beach's (and depth's) mean R/D / law (Eq. 18: 2.831 sqrt(cot beta) (H/D)^1.25) for model and paper;
+    a case that
     breaks during run-up, where the law does not hold, is left out."""
     from uprush import report
     from uprush.linear_runup import linear_runup
     from uprush.tank import runup_law
 
-    # the law's value that the lab data's note quotes (shared/validation/runup_law_check.md: R/d = 0.0861 at H/d = 0.0185
+    # the law's value that the lab data's note quotes (shared/validation/runup_law_check.md:
+    # R/d = 0.0861 at H/d = 0.0185
     # on the 1:19.85 beach)
     assert runup_law(0.0185, np.degrees(np.arctan(1 / 19.85))) == pytest.approx(0.0861, abs=5e-5)
     law = runup_law(0.2, 30.0)
@@ -723,7 +728,8 @@ def test_2d_against_3d_pairs_the_cases_both_studies_finished():
         return dict(label=label, spacing_m=dx, R_over_D=rd, paper_R_over_D=paper, breaking=breaking, R_over_D_rest=rest)
 
     # 2-D levels on R/D = 0.29 - 0.5 dx^2 (order 2), so the Richardson limit is 0.29
-    conv2 = study_of("convergence", 2, [row(f"dx{dx:g}", dx, 0.29 - 0.5 * dx**2, rest=0.25) for dx in (0.03, 0.02, 0.01)])
+    conv2 = study_of("convergence", 2, [row(f"dx{dx:g}", dx, 0.29 - 0.5 * dx**2, rest=0.25)
+                                        for dx in (0.03, 0.02, 0.01)])
     conv3 = study_of("convergence", 3, [row("dx0.03", 0.03, 0.3, 0.25), row("dx0.02", 0.02, 0.2784, 0.32, rest=0.2)])
     par2 = study_of("parameter", 2, [row("HD0.65", 0.02, 1.8, breaking="washback"), row("HD0.3", 0.02, 0.75)])
     par3 = study_of("parameter", 3, [row("HD0.65", 0.03, 1.98, breaking="runup")])

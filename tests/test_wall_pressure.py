@@ -133,7 +133,8 @@ def test_spray_leaving_an_adami_wall_stays_in_the_density_band():
     for diffusion, survives in (("molteni-colagrossi", True), (None, False)):
         rates = build_rates("laminar", diffusion, "adami")
         pos, vel, rho = np.array([[0.0, 0.0, 0.5 * DX]]), np.array([[0.0, 0.0, 1.0]]), np.array([RHO0])
-        prw, wrho, drho, acc, nnb = np.zeros(nw), np.zeros(nw), np.zeros(1), np.zeros((1, 3)), np.zeros(1, dtype=np.int64)
+        prw, wrho, drho, acc, nnb = (np.zeros(nw), np.zeros(nw), np.zeros(1), np.zeros((1, 3)),
+                                     np.zeros(1, dtype=np.int64))
         dt = 1e-5
         for _ in range(int(2.0 * H / dt)):
             p = eos.pressure(rho, RHO0, b)
@@ -184,9 +185,11 @@ def test_wall_friction_opposes_sliding_relative_to_the_wall():
         drho, acc, nnb = np.zeros(1), np.zeros((1, 3)), np.zeros(1, dtype=np.int64)
         dt, pushed = 1e-5, 0.0
         for _ in range(int(8 * ds / 0.5 / dt)):
-            rates(pos, vel, rho, np.zeros(1), np.zeros((1, 6)), np.zeros(1, dtype=np.int64), np.zeros(1, dtype=np.int64),
+            rates(pos, vel, rho, np.zeros(1), np.zeros((1, 6)), np.zeros(1, dtype=np.int64),
+                  np.zeros(1, dtype=np.int64),
                   np.zeros(1, dtype=np.int32), wall, wvel, np.zeros(nw), np.full(nw, RHO0), np.zeros(1, dtype=np.int64),
-                  np.array([nw], dtype=np.int64), np.arange(nw, dtype=np.int32), prm, np.empty((1, 1, 5)), drho, acc, nnb)
+                  np.array([nw], dtype=np.int64), np.arange(nw, dtype=np.int32), prm, np.empty((1, 1, 5)),
+                  drho, acc, nnb)
             pushed = max(pushed, acc[0, 0] * np.sign(vel[0, 0] - wall_u))
             vel[0, 0] += dt * acc[0, 0]
             pos[0, 0] += dt * vel[0, 0]

@@ -1,4 +1,5 @@
-"""Impermeable walls: a particle that gets through the wall force is reflected off the wall plane (``wall_reflection``)."""
+"""Impermeable walls: a particle that gets through the wall force is reflected off the wall plane
+(``wall_reflection``)."""
 
 import numpy as np
 import pytest
@@ -27,7 +28,8 @@ def test_specular_reflection_off_every_wall(dim):
     pos, vel = [], []
     y = 0.5 * tank.width if dim == 3 else 0.0
     # a point of the water near each wall (floor, beach, piston, side walls); the foot of its normal on the plane
-    near = [(tank.x_toe - 0.1, y, 0.05), (tank.x_toe + 0.3, y, 0.3 * tank.tan_beta + 0.05), (tank.x_piston + 0.1, y, 0.1),
+    near = [(tank.x_toe - 0.1, y, 0.05), (tank.x_toe + 0.3, y, 0.3 * tank.tan_beta + 0.05),
+            (tank.x_piston + 0.1, y, 0.1),
             (tank.x_toe - 0.1, 0.05, 0.1), (tank.x_toe - 0.1, tank.width - 0.05, 0.1)]
     for (n, c, un), inside in zip(zip(walls[:, :3], walls[:, 3], walls[:, 4]), np.array(near)):
         on = inside - (n @ inside - c) * n
@@ -44,7 +46,8 @@ def test_specular_reflection_off_every_wall(dim):
         assert rel @ n == pytest.approx(-(rel0 @ n), abs=1e-12)
         np.testing.assert_allclose(rel - (rel @ n) * n, rel0 - (rel0 @ n) * n, atol=1e-12)
         assert rel @ rel == pytest.approx(rel0 @ rel0, rel=1e-12)
-    assert speed == pytest.approx(max(-((vel0[k] - walls[k, 4] * walls[k, :3]) @ walls[k, :3]) for k in range(len(walls))))
+    assert speed == pytest.approx(max(-((vel0[k] - walls[k, 4] * walls[k, :3]) @ walls[k, :3])
+                                      for k in range(len(walls))))
     assert worst in range(len(walls))
 
 

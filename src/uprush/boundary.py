@@ -51,7 +51,8 @@ Measured on the demo tank (2-D, 20 deg, D/dx = 20), released after 1 s of settli
 no wave: the bed layer on the beach, which relaxes to a row 0.6 dx off the slope, is
 pushed up the slope by 0.4 m/s^2 (12 % of g sin(beta)): the SPH pressure force there
 supports 112 % of gravity's along-slope part, 0.44 m/s^2 of it from the zeroth-order
-term -p_i/rho_i^2 sum_j m_j grad W_ij of a row against the lattice above it.  With free-slip walls nothing resists it: the
+term -p_i/rho_i^2 sum_j m_j grad W_ij of a row against the lattice above it.
+With free-slip walls nothing resists it: the
 row slides up at 0.2-0.28 m/s and returns seaward at the surface near the shoreline,
 and the tank never comes to rest (kinetic energy 1-2 J; the wave carries ~30 J).
 A wall friction of 0.1 holds the row but not the water (0.5-0.9 J) and takes a quarter
@@ -89,7 +90,8 @@ def no_continuity(F, vr, prm):
 
 
 def hydrostatic_k(
-    dim: int, dx: float, h: float, beta_w: float, depth: float, g: float, rho0: float, b: float, gradient_norm: float = 1.0
+    dim: int, dx: float, h: float, beta_w: float, depth: float, g: float, rho0: float, b: float,
+    gradient_norm: float = 1.0
 ) -> float:
     """K that holds the bottom layer of a hydrostatic lattice in equilibrium at dx/2 above a flat wall.
 

@@ -38,7 +38,8 @@ class TankSpec(_Section):
     width: float = Field(0.4, gt=0.0, le=100.0, description="tank width W (m), 3-D only")
     l1: Optional[float] = Field(None, gt=0.0, le=1000.0, description="constant-depth length (m); default S + L/2")
     height: Optional[float] = Field(
-        None, gt=0.0, description="tank height (m); default D + 1.5 R + 4 dx, R the expected run-up (tank.expected_runup)"
+        None, gt=0.0, description="tank height (m); default D + 1.5 R + 4 dx, R the expected run-up "
+        "(tank.expected_runup)"
     )
     beach_layer: Literal["lattice", "fitted"] = Field(
         "lattice", description="water over the beach: the lattice cut dx/2 from it, or cut dx from it with a row "
@@ -96,7 +97,8 @@ class PhysicsSpec(_Section):
     density_diffusion: bool = Field(False, description="delta-SPH density diffusion (form: diffusion_form)")
     diffusion_form: Literal["molteni-colagrossi", "fourtakas"] = Field(
         "fourtakas", description="density-diffusion term: Fourtakas et al. (2019), Molteni-Colagrossi's with the "
-        "hydrostatic part removed, or the plain Molteni-Colagrossi (2009) term (see README for what each does to run-up)",
+        "hydrostatic part removed, or the plain Molteni-Colagrossi (2009) term (see README for what each does to "
+        "run-up)",
     )
     delta: float = Field(0.1, ge=0.0, le=1.0, description="density-diffusion coefficient")
     density_filter: Literal["none", "shepard", "shepard-dynamic"] = Field(
@@ -111,7 +113,8 @@ class PhysicsSpec(_Section):
     c0_factor: float = Field(10.0, ge=3.0, le=100.0, description="c0 / largest expected speed")
     walls: Literal["monaghan-kajtar", "adami"] = Field(
         "monaghan-kajtar", description="wall model: the paper's Monaghan-Kajtar repulsive sheet, or Adami et al. "
-        "(2012) ghost layers whose pressure continues the fluid's (wall_pressure); the wall_* settings below are MK only",
+        "(2012) ghost layers whose pressure continues the fluid's (wall_pressure); the wall_* settings below "
+        "are MK only",
     )
     gradient_normalisation: Literal["none", "lattice"] = Field(
         "lattice", description="divide every kernel gradient of the rate and velocity-gradient loops (fluid and wall "
@@ -248,7 +251,8 @@ def _explain(err: ValidationError) -> list[str]:
         allowed = _allowed_range(field) if field is not None else ""
         if field is not None and isinstance(field.annotation, type) and issubclass(field.annotation, BaseModel):
             allowed = f"a [{where}] table with keys {', '.join(sorted(field.annotation.model_fields))}"
-        problems.append(f"{where}{shown}: {e['msg'][:1].lower() + e['msg'][1:]}" + (f"; allowed: {allowed}" if allowed else ""))
+        problems.append(f"{where}{shown}: {e['msg'][:1].lower() + e['msg'][1:]}"
+                        + (f"; allowed: {allowed}" if allowed else ""))
     return problems
 
 
@@ -272,7 +276,8 @@ def load(name_or_path: str | Path) -> Case:
     elif path.is_file():
         text = path.read_text()
     else:
-        raise CaseError([f"case: {name_or_path!r} is neither a file nor a built-in case ({', '.join(builtin_names())})"])
+        raise CaseError([f"case: {name_or_path!r} is neither a file nor a built-in case "
+                         f"({', '.join(builtin_names())})"])
     return from_toml(text, source=str(name_or_path))
 
 
@@ -436,8 +441,9 @@ def check(case: Case) -> list[str]:
         ("the shepard-dynamic filter", ph.density_filter == "shepard-dynamic")) if on]
     if hydrostatic_part and 7 * g * support > 0.05 * c0**2:
         problems.append(f"physics.c0 = {c0:.3g} m/s: {' and '.join(hydrostatic_part)} need the hydrostatic density "
-                        f"difference across a kernel support, 7 g 2h / c0^2 = {7 * g * support / c0**2:.3g}, under 0.05 "
-                        f"(density_diffusion.tait_root_minus_one); allowed: c0 >= {math.sqrt(140 * g * support):.3g} m/s "
+                        f"difference across a kernel support, 7 g 2h / c0^2 = {7 * g * support / c0**2:.3g}, "
+                        "under 0.05 (density_diffusion.tait_root_minus_one); "
+                        f"allowed: c0 >= {math.sqrt(140 * g * support):.3g} m/s "
                         "(physics.c0 or physics.c0_factor), or physics.diffusion_form = \"molteni-colagrossi\", "
                         "physics.density_filter = \"shepard\"")
     at = _toe_and_piston(case, l1)
@@ -456,7 +462,8 @@ def check(case: Case) -> list[str]:
     for i, ts in enumerate(case.output.profile_t_star):
         if not first <= ts <= last:
             problems.append(f"output.profile_t_star[{i}] = {ts:g}: outside the run, which starts its paddle at "
-                            f"t* = {first:.3g}{f' and ends (time.end_time) at t* = {last:.3g}' if last < math.inf else ''}; "
+                            f"t* = {first:.3g}"
+                            f"{f' and ends (time.end_time) at t* = {last:.3g}' if last < math.inf else ''}; "
                             f"allowed: {first:.3g} <= t* <= {last:.3g}")
     return problems
 
@@ -549,7 +556,8 @@ def resolve(case: Case) -> Resolved:
 
 
 def still_water_length(l1: float, D: float, beta_deg: float) -> float:
-    """Length of the still water from the paddle to the shoreline: the constant depth l1 and the wet beach D / tan(beta)."""
+    """Length of the still water from the paddle to the shoreline: the constant depth l1 and the wet beach
+    D / tan(beta)."""
     return l1 + D / math.tan(math.radians(beta_deg))
 
 
@@ -566,7 +574,8 @@ def caveats(case: Case, resolved: Resolved, end_time: float | None = None) -> li
     if end >= arrival:
         return []
     why = (f"before the paddle starts (wave.settle_time = {case.wave.settle_time:g} s): no wave is made"
-           if end <= resolved.paddle_start else f"before the wave reaches the still-water shoreline (at {arrival:.3g} s)")
+           if end <= resolved.paddle_start
+           else f"before the wave reaches the still-water shoreline (at {arrival:.3g} s)")
     return [f"time.end_time = {end:g} s ends the run {why}; R/D measures the settling water, not a run-up"]
 
 

@@ -1,8 +1,11 @@
-"""Command line: ``uprush run``, ``cases``, ``show`` (one case); ``study``, ``studies``, ``report`` (the paper's studies).
+"""Command line: ``uprush run``, ``cases``, ``show`` (one case); ``study``, ``studies``,
+``report`` (the paper's studies).
 
-Exit codes: 0 done, 1 a study with a failed case (its other cases ran), 2 bad input (case file, options, output directory: nothing was
+Exit codes: 0 done, 1 a study with a failed case (its other cases ran), 2 bad input (case file, options,
+output directory: nothing was
 written), 3 the run went unstable (``summary.json`` says why), 4 the output could not
-be written (disk full, permissions), 130 interrupted (a checkpoint was written; a second interrupt stops at once and keeps the last one).
+be written (disk full, permissions), 130 interrupted (a checkpoint was written; a second interrupt stops at once
+and keeps the last one).
 Errors print one line per problem and no traceback unless ``--debug``.
 """
 
@@ -79,7 +82,8 @@ def _load(case: str, settings: list[str]):
 
 @app.command()
 def run(
-    case: Optional[str] = typer.Argument(None, help="built-in case name (see `uprush cases`) or path to a TOML case file"),
+    case: Optional[str] = typer.Argument(None, help="built-in case name (see `uprush cases`) or path to a TOML "
+                                         "case file"),
     out: Optional[Path] = typer.Option(None, "--out", "-o", help="output directory [default: runs/<case name>]"),
     set_: List[str] = typer.Option([], "--set", "-s", help="override a field, e.g. --set wave.height_ratio=0.2"),
     threads: Optional[int] = typer.Option(None, "--threads", "-t", min=1, help="numba threads [default: all cores]"),
@@ -87,7 +91,8 @@ def run(
     checkpoint_every: str = typer.Option(
         "10min", "--checkpoint-every", help="checkpoint interval: simulated seconds ('0.5s') or wall minutes "
         "('10min'); 'off' for none (a checkpoint is still written at the end and on Ctrl-C)"),
-    resume: Optional[Path] = typer.Option(None, "--resume", help="continue the run in this directory from its checkpoint"),
+    resume: Optional[Path] = typer.Option(None, "--resume",
+                                          help="continue the run in this directory from its checkpoint"),
     overwrite: bool = typer.Option(False, "--overwrite", help="replace the results of another case in --out"),
 ):
     """Run one case and write summary.json, timeseries.csv, particle snapshots, paddle.png and checkpoint.h5."""
@@ -190,10 +195,12 @@ def _report(s: dict):
 
 @app.command()
 def study(
-    name: Optional[str] = typer.Argument(None, help="built-in study (convergence, parameter, viscosity, bp4) or TOML file"),
+    name: Optional[str] = typer.Argument(None, help="built-in study (convergence, parameter, viscosity, bp4) or "
+                                         "TOML file"),
     dim: int = typer.Option(2, "--dim", min=2, max=3, help="run the 2-D or the 3-D version"),
     out: Optional[Path] = typer.Option(None, "--out", "-o", help="study directory [default: runs/<study>-<dim>d]"),
-    status: Optional[Path] = typer.Option(None, "--status", help="show done / running / failed cases of this study directory"),
+    status: Optional[Path] = typer.Option(None, "--status",
+                                          help="show done / running / failed cases of this study directory"),
     workers: Optional[int] = typer.Option(None, "--workers", min=1, help="local workers, or batch jobs with --cluster "
                                           "[default: cores // threads; with --cluster, 1 job]"),
     threads: int = typer.Option(1, "--threads", "-t", min=1, help="numba threads per case"),
@@ -205,7 +212,8 @@ def study(
     cores: Optional[int] = typer.Option(None, "--cores", help="cores per batch job [default: --threads]"),
     memory: str = typer.Option("8GB", "--memory", help="memory per batch job"),
     account: Optional[str] = typer.Option(None, "--account", help="batch account / project"),
-    job_script: bool = typer.Option(False, "--job-script", help="print the batch job script --cluster would submit, and stop"),
+    job_script: bool = typer.Option(False, "--job-script",
+                                    help="print the batch job script --cluster would submit, and stop"),
     checkpoint_every: str = typer.Option("2min", "--checkpoint-every", help="checkpoint interval of each case"),
     only: Optional[list[str]] = typer.Option(None, "--only", help="run only the cases whose label matches this "
                                              "shell pattern (repeatable), e.g. 'HD0.*_D0.2'; the table lists all"),

@@ -73,7 +73,8 @@ def build_rates(model: str, diffusion: str | None, walls: str = "monaghan-kajtar
     wall_force, wall_continuity = WALLS[walls]
 
     @nb.njit(parallel=True, fastmath=P.FASTMATH)
-    def rates(pos, vel, rho, pr, tau, nhalf, nend, nidx, wpos, wvel, wpr, wrho, wfirst, wend, widx, prm, buf, drho, acc, nnb):
+    def rates(pos, vel, rho, pr, tau, nhalf, nend, nidx,
+              wpos, wvel, wpr, wrho, wfirst, wend, widx, prm, buf, drho, acc, nnb):
         h = prm[P.H]
         grad_alpha = prm[P.GRAD_ALPHA]  # alpha / f: the lattice-normalised kernel gradient (kernels.lattice_gradient)
         m = prm[P.MASS]
@@ -99,7 +100,8 @@ def build_rates(model: str, diffusion: str | None, walls: str = "monaghan-kajtar
                     ay = 0.0
                     az = 0.0
                     count = 0.0
-                    for q in range(nhalf[i], nend[i]):  # the pairs j > i: each term of i, then the same pair seen from j
+                    # the pairs j > i: each term of i, then the same pair seen from j
+                    for q in range(nhalf[i], nend[i]):
                         j = nidx[q]
                         dx, dy, dz, r2 = offset(xi, yi, zi, pos, j)
                         if r2 >= r2max:

@@ -110,7 +110,8 @@ class Forecast:
         if not left or not self.calibration:
             return None
         return (f"{_hours(makespan(left, workers))} on {workers} worker(s) ({_hours(sum(left))} of case time, "
-                f"timed by the {self.calibration[1]} {'case(s) this run finished' if self.timed_now else 'finished case(s)'})")
+                f"timed by the {self.calibration[1]} "
+                f"{'case(s) this run finished' if self.timed_now else 'finished case(s)'})")
 
     def lines(self, name: str, workers: int | None) -> list[str]:
         """The forecast in words: a line per chosen case, then the rate and the total on ``workers``

@@ -80,7 +80,8 @@ class Model:
             h=r.h, alpha=wendland_alpha(self.dim, r.h), mass=self.mass,
             wall_mass=self.mass / beta_w ** (self.dim - 1), c0=r.c0, rho0=ph.rho0,
             nu=ph.nu, alpha_av=ph.alpha, delta=ph.delta, mk_k=r.mk_k / beta_w ** (self.dim - 1),
-            gz=-ph.g, cs_dx2=(ph.smagorinsky * dx) ** 2, ci_dx2=ph.blin * dx * dx, tait_b=self.b, alpha_wall=ph.wall_friction,
+            gz=-ph.g, cs_dx2=(ph.smagorinsky * dx) ** 2, ci_dx2=ph.blin * dx * dx, tait_b=self.b,
+            alpha_wall=ph.wall_friction,
             grad_alpha=wendland_alpha(self.dim, r.h) / self.gradient_norm,
         )
         self._rates = build_rates(
@@ -183,7 +184,8 @@ class Model:
             self.tau = np.asarray(d["tau"], dtype=float)
         self._index()
         if self.sps and "tau" not in d:  # a checkpoint of uprush < 0.5.2: the stress at its state
-            self.nu_t_max = sps_stress(self.compute_gradient(self.pos, self.vel, self.rho), self.rho, self.prm, self.tau)
+            self.nu_t_max = sps_stress(self.compute_gradient(self.pos, self.vel, self.rho),
+                                       self.rho, self.prm, self.tau)
 
     # -- geometry ---------------------------------------------------------
     @property
@@ -273,11 +275,13 @@ class Model:
             self.nu_t_max = sps_stress(self.grad, rho, self.prm, self.tau)
         p = self.pressure(rho)
         if self.adami:
-            wall_pressure.extrapolate(self.wpos, self.wacc, pos, rho, p, *self.flist.rows, self.prm, self.wpr, self.wrho)
+            wall_pressure.extrapolate(self.wpos, self.wacc, pos, rho, p, *self.flist.rows,
+                                      self.prm, self.wpr, self.wrho)
         self.pairbuf = pair_sums.workspace(self.pairbuf, self.n_fluid)
         self._rates(
             pos, vel, rho, p / (rho * rho), self.tau, self.nhalf, self.nlist.end, self.nlist.idx,
-            self.wpos, self.wvel, self.wpr, self.wrho, *self.wlist.rows, self.prm, self.pairbuf, self.drho, self.acc, self.nnb,
+            self.wpos, self.wvel, self.wpr, self.wrho, *self.wlist.rows,
+            self.prm, self.pairbuf, self.drho, self.acc, self.nnb,
         )
 
     def _reflect(self, t):

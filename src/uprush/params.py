@@ -6,7 +6,8 @@ model; the names below are the only place the slots are defined.
 
 import numpy as np
 
-H, ALPHA, MASS, WALL_MASS, C0, RHO0, NU, ALPHA_AV, DELTA, MK_K, GZ, CS_DX2, CI_DX2, TAIT_B, ALPHA_WALL, GRAD_ALPHA = range(16)
+(H, ALPHA, MASS, WALL_MASS, C0, RHO0, NU, ALPHA_AV, DELTA, MK_K, GZ, CS_DX2, CI_DX2, TAIT_B, ALPHA_WALL,
+ GRAD_ALPHA) = range(16)
 SIZE = 16
 
 
@@ -21,6 +22,7 @@ def pack(**values) -> np.ndarray:
 
 
 #: the floating-point licence of every hot loop (numba ``fastmath``): LLVM's fast flags but ``reassoc``.  Licensed to
-#: reassociate, LLVM compiles the pair loops 1.1-3x slower on this machine's Xeon (interleaved in one process, 2026-12-23:
+#: reassociate, LLVM compiles the pair loops 1.1-3x slower on this machine's Xeon
+#: (interleaved in one process, 2026-12-23:
 #: the 3-D rate loop 0.89x, the velocity gradient 0.47x of the time without it; in 2-D 0.83x and 0.33x)
 FASTMATH = {"nnan", "ninf", "nsz", "arcp", "contract", "afn"}

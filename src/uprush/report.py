@@ -140,7 +140,8 @@ class _Study:
     def status_line(self) -> str:
         n = {s: sum(r["status"] == s for r in self.rows) for s in ("done", "failed", "running", "pending")}
         return (f"{len(self.rows)} cases: {n['done']} done, {n['failed']} failed, {n['running']} unfinished, "
-                f"{n['pending']} not run; {len(self.plan.skipped)} skipped as unresolved{self.refined()}. {self.physics()}"
+                f"{n['pending']} not run; {len(self.plan.skipped)} skipped as unresolved{self.refined()}. "
+                f"{self.physics()}"
                 + self.made_by() + self.reflected() + self.realisations() + self.failures())
 
     def refined(self) -> str:
@@ -181,7 +182,8 @@ class _Study:
         """The finished cases in which a particle got through the wall force and was reflected (``wall_reflection``)."""
         hit = [f"{r['label']} ({r['wall_reflections']})" for r in self.runs
                if r["status"] == "done" and r.get("wall_reflections")]
-        return (" Particles reflected at a wall plane, having got through the wall force (times): " + ", ".join(hit) + "."
+        return (" Particles reflected at a wall plane, having got through the wall force (times): "
+                + ", ".join(hit) + "."
                 if hit else "")
 
     def made_by(self) -> str:
@@ -194,10 +196,12 @@ class _Study:
                 made[v] = made.get(v, 0) + 1
         if not made:
             return ""
-        return " Run by uprush " + ", ".join(f"{v}: {k} run{'s' if k > 1 else ''}" for v, k in sorted(made.items())) + "."
+        return (" Run by uprush "
+                + ", ".join(f"{v}: {k} run{'s' if k > 1 else ''}" for v, k in sorted(made.items())) + ".")
 
     def physics(self) -> str:
-        """The wall model, density diffusion (and filter) and settling wait of the study's cases (they change every number);
+        """The wall model, density diffusion (and filter) and settling wait of the study's cases
+        (they change every number);
         the settling damping time is given as its range over the study's tanks."""
         kinds: dict[str, list[float]] = {}
         for p in self.plan.cases:
@@ -275,7 +279,8 @@ def convergence(s: _Study, out: Path, vfolder) -> str:
                  f"difference is {100 * se / b['R_over_D']:.2f} %")
         md += ["", f"R/D changes by **{change:.2f} %** ({change_rest:.2f} % from rest) between {which} "
                f"(Δ = {a['spacing_m']:g} and {b['spacing_m']:g} m; acceptance < 3 %{noise}). Wall time is this "
-               "run's machine, the paper's a Tesla M2075 GPU; particle counts include wall particles.", "", REST_NOTE, "",
+               "run's machine, the paper's a Tesla M2075 GPU; particle counts include wall particles.", "",
+               REST_NOTE, "",
                BODY_NOTE]
     ext = _richardson(rows)
     if len(rows) >= 3:
@@ -334,10 +339,12 @@ def parameter(s: _Study, out: Path, vfolder) -> str:
     if diffs:
         d = np.array([a for a, _ in diffs])
         calm = np.array([a for a, w in diffs if not w])
-        md += ["", f"Cases with H ≥ 4Δ that do not break during run-up: **{len(d)}**, mean |diff| **{d.mean():.1f} %**, "
+        md += ["", f"Cases with H ≥ 4Δ that do not break during run-up: **{len(d)}**, "
+               f"mean |diff| **{d.mean():.1f} %**, "
                f"max {d.max():.1f} %, {int((d <= 20).sum())} within 20 % of Table 2; "
                f"{len(d) - len(calm)} of them break in the backwash"
-               + (f", and the {len(calm)} that never break give a mean |diff| of {calm.mean():.1f} %." if calm.size else ".")]
+               + (f", and the {len(calm)} that never break give a mean |diff| of {calm.mean():.1f} %."
+                  if calm.size else ".")]
     done = [r for r in t2 if r["status"] == "done"]
     lab = validation.runup(vfolder) if vfolder is not None else None
     md += against_law(done) + growth(done, lab) + against_lab(done, lab) + similarity(done)
@@ -501,7 +508,8 @@ def _fig3(s, out):
     ax.set_ylabel("R/D")
     measured = [r["R_over_D"] for r in s.done] + [r["paper_R_over_D"] for r in s.rows if r.get("paper_R_over_D")]
     ax.set_ylim(0, 1.25 * max(measured, default=1.0))  # the runs, not the law's curves far beyond them on mild beaches
-    ax.legend(fontsize=7, title="filled: uprush, open: paper;\nlines: Eq. 18, dashed: linear theory\n(to the run-up breaking limit)", title_fontsize=7)
+    ax.legend(fontsize=7, title="filled: uprush, open: paper;\nlines: Eq. 18, dashed: linear theory\n"
+              "(to the run-up breaking limit)", title_fontsize=7)
     ax.set_title(f"Fig. 3: run-up vs wave height ({s.tag})", fontsize=10)
     return _save(fig, out / f"fig3_runup_{s.slug}.png")
 
@@ -864,9 +872,11 @@ def _profiles(s, r, prof: Path, labp, out) -> str:
         ax.set_xlabel("x/d (from the initial shoreline, offshore positive)")
     fig.suptitle(f"BP4 free surface, H/d = {r['H_over_D']:g} ({s.tag})", fontsize=10)
     name = _save(fig, out / f"bp4_profiles_Hd{r['H_over_D']:g}_{s.slug}.png")
-    one = f", of realisation {r.get('realisation') or 0}, one run of {r['realisations']}" if r.get("realisations", 1) > 1 else ""
+    one = (f", of realisation {r.get('realisation') or 0}, one run of {r['realisations']}"
+           if r.get("realisations", 1) > 1 else "")
     source = f", against the {labp['source']} profiles ({labp['note']})" if labp["note"] else ""
-    return "\n".join([f"Free-surface profiles, H/d = {r['H_over_D']:g}{one}{source} (RMS of η/d at the lab points the model's profile spans; where it has no water on the beach, its surface is the dry bed):", "",
+    return "\n".join([f"Free-surface profiles, H/d = {r['H_over_D']:g}{one}{source} (RMS of η/d at the lab points "
+                      "the model's profile spans; where it has no water on the beach, its surface is the dry bed):", "",
                       _md_table(["t*", "lab points", "used", "RMS error (η/d)"], rows), "", f"![profiles]({name})"])
 
 
@@ -983,7 +993,8 @@ def resolution(pairs) -> list[str]:
     if held:
         coarse, fine = np.array(held).T
         md += ["", f"Of these pairs, those of Table 2 cases with H ≥ 4Δ at the coarser spacing that break during "
-               f"run-up at neither: **{len(held)}**; within 20 % of Table 2 **{int((coarse <= 20).sum())}** at the coarser "
+               f"run-up at neither: **{len(held)}**; within 20 % of Table 2 **{int((coarse <= 20).sum())}** "
+               "at the coarser "
                f"spacing and **{int((fine <= 20).sum())}** at the finer; mean |diff| {coarse.mean():.1f} % and "
                f"**{fine.mean():.1f} %**, max {coarse.max():.1f} % and {fine.max():.1f} %."]
     return md
@@ -1027,7 +1038,8 @@ def ladders(pairs) -> list[str]:
     return ["", "## Resolution: one case at three or more spacings", "",
             "Each case finished at three or more spacings Δ with the same physics otherwise, coarsest first, by the "
             "paper's run-up gauge and by the body of water's (README, Physics: Run-up), and the Richardson "
-            "extrapolation of the three finest (Celik et al. 2008; none where the results oscillate or fit no order in [0.1, 10]).", "",
+            "extrapolation of the three finest (Celik et al. 2008; none where the results oscillate or fit no order "
+            "in [0.1, 10]).", "",
             _md_table(["dim", "case", "gauge", "D/Δ", "R/D", "change per refinement %", "order p", "R/D (Δ → 0)",
                        "GCI finest %", "paper R/D", "breaking"], sorted(table, key=lambda t: (t[0], t[1])))]
 

@@ -107,7 +107,8 @@ class Simulation:
         gauges = self.case.output.gauges
         self.header = [
             "t", "shoreline_x", "shoreline_z", "runup", "paddle_x", "paddle_u", "kinetic", "potential",
-            "mass", "volume", "dt", "u_max", "omega_max", "droplets_out_of_band", "body_shoreline_x", "body_shoreline_z",
+            "mass", "volume", "dt", "u_max", "omega_max", "droplets_out_of_band", "body_shoreline_x",
+            "body_shoreline_z",
         ] + [f"eta_at_{x:g}" for x in gauges]
         self._ep0 = None
         self.snapshots = output.SnapshotSeries(self.out_dir) if self.out_dir else None
@@ -189,13 +190,16 @@ class Simulation:
         if new > max(REFLECTIONS_MIN, REFLECTION_FRACTION * m.n_fluid):
             t, i, pos, speed = m.last_reflection
             since = self._good[0] if self._good else 0.0
-            self._fail("wall crossing", f"{new} fluid particle reflections at the walls since t = {since:.4g} s (more than "
+            self._fail("wall crossing",
+                       f"{new} fluid particle reflections at the walls since t = {since:.4g} s (more than "
                        f"{REFLECTION_FRACTION:g} of the {m.n_fluid} fluid particles): the wall force does not hold the "
-                       f"water; the last, at t = {t:.4g} s, id {i} at {pos}, hit the wall at {speed:.3g} m/s; {self._wall_remedy()}")
+                       f"water; the last, at t = {t:.4g} s, id {i} at {pos}, hit the wall at {speed:.3g} m/s; "
+                       f"{self._wall_remedy()}")
 
     def _wall_remedy(self) -> str:
         """What holds particles off a wall that let them through (the wall-crossing diagnoses and caveat)."""
-        return "lower time.cfl or raise physics.c0" if self.model.adami else "raise physics.wall_k_factor or lower time.cfl"
+        return ("lower time.cfl or raise physics.c0" if self.model.adami
+                else "raise physics.wall_k_factor or lower time.cfl")
 
     def _fail(self, quantity, detail):
         m = self.model
@@ -217,7 +221,8 @@ class Simulation:
         elif dt < DT_COLLAPSE * self.dt0:
             i = int(np.argmax((m.acc**2).sum(axis=1)))
             self._fail("time step", f"dt = {dt:.3g} s fell below {DT_COLLAPSE:g} x the first step; largest "
-                       f"acceleration {np.linalg.norm(m.acc[i]):.3g} m/s^2 on id {m.ids[i]} at {m.pos[i].round(4).tolist()}")
+                       f"acceleration {np.linalg.norm(m.acc[i]):.3g} m/s^2 on id {m.ids[i]} at "
+                       f"{m.pos[i].round(4).tolist()}")
         return dt
 
     def snapshot(self):
@@ -252,8 +257,11 @@ class Simulation:
             "R": self.runup.R, "t_R": self.runup.t_R, "x_R": self.runup.x_R, "last": list(self.runup.last),
             "body": [self.runup_body.R, self.runup_body.t_R, self.runup_body.x_R, *self.runup_body.last],
             "dt0": self.dt0, "dt": self.dt,
-            "ep0": self._ep0, "reflections_checked": self._reflections_checked, "spray_checked": self._spray_checked, "t_break": self.breaking.t_break, "where": self.breaking.where, "strip_y": self.breaking.strip_y, "strips": self.breaking.strips, "u_since": self._u_since,
-            "next_sample": self.next_sample, "next_snap": self.next_snap, "wall_s": self.wall_s, "threads": self.threads,
+            "ep0": self._ep0, "reflections_checked": self._reflections_checked, "spray_checked": self._spray_checked,
+            "t_break": self.breaking.t_break, "where": self.breaking.where, "strip_y": self.breaking.strip_y,
+            "strips": self.breaking.strips, "u_since": self._u_since,
+            "next_sample": self.next_sample, "next_snap": self.next_snap, "wall_s": self.wall_s,
+            "threads": self.threads,
             "snapshots": self.snapshots.entries if self.snapshots else [],
             "rows": np.array(self.rows, dtype=np.float64).reshape(len(self.rows), len(self.header)),
             "next_profile": self.next_profile,

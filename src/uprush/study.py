@@ -55,9 +55,12 @@ from .runup import rest_referenced
 
 STUDY_FILE = "study.toml"
 TABLE_COLUMNS = [
-    "label", "group", "realisation", "refined", "key", "status", "dim", "H_over_D", "beta_deg", "depth_m", "spacing_m", "viscosity", "n_fluid", "n_wall",
-    "R_over_D", "t_runup_s", "R_over_D_rest", "R_over_D_body", "shoreline_rest_offset_m", "runup_law_R_over_D", "linear_theory_R_over_D", "u_max", "t_u_max_s", "omega_max", "t_omega_max_s", "breaking",
-    "t_break_s", "x_break_m", "break_strips_overturned", "break_strips_total", "wall_reflections", "steps", "sim_time_s", "wall_s", "wall_s_per_sim_s", "particle_steps_per_s", "error",
+    "label", "group", "realisation", "refined", "key", "status", "dim", "H_over_D", "beta_deg", "depth_m", "spacing_m",
+    "viscosity", "n_fluid", "n_wall",
+    "R_over_D", "t_runup_s", "R_over_D_rest", "R_over_D_body", "shoreline_rest_offset_m", "runup_law_R_over_D",
+    "linear_theory_R_over_D", "u_max", "t_u_max_s", "omega_max", "t_omega_max_s", "breaking",
+    "t_break_s", "x_break_m", "break_strips_overturned", "break_strips_total", "wall_reflections", "steps",
+    "sim_time_s", "wall_s", "wall_s_per_sim_s", "particle_steps_per_s", "error",
     "uprush_version", "uprush_commit",
 ]
 
@@ -132,7 +135,8 @@ def load(name_or_path: str | Path) -> tuple[StudySpec, Path | None]:
     elif path.is_file():
         text, where = path.read_text(), path.parent
     else:
-        raise StudyError([f"study: {name_or_path!r} is neither a file nor a built-in study ({', '.join(builtin_names())})"])
+        raise StudyError([f"study: {name_or_path!r} is neither a file nor a built-in study "
+                          f"({', '.join(builtin_names())})"])
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as err:
@@ -140,7 +144,8 @@ def load(name_or_path: str | Path) -> tuple[StudySpec, Path | None]:
     try:
         return StudySpec.model_validate(data), where
     except ValidationError as err:
-        raise StudyError([f"{'.'.join(str(p) for p in e['loc']) or 'study'}: {e['msg']}" for e in err.errors()]) from None
+        raise StudyError([f"{'.'.join(str(p) for p in e['loc']) or 'study'}: {e['msg']}"
+                          for e in err.errors()]) from None
 
 
 # The fields that define the laboratory experiment a paper's number was measured for (Tables 1-3): overriding

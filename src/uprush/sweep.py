@@ -182,7 +182,8 @@ def run(out: Path, plan: study_mod.Plan, opts: ClusterOptions, checkpoint_every:
                 except Exception as err:  # noqa: BLE001 - e.g. the worker died more than allowed-failures times
                     res = {"status": "failed", "error": f"{type(err).__name__}: {err}"}
                     output.write_json(study_mod.case_dir(out, p) / "error.json", res)
-                msg = (f"R/D = {output.number(res['R_over_D'])}, breaking {res['breaking']}" if res["status"] == "completed"
+                msg = (f"R/D = {output.number(res['R_over_D'])}, breaking {res['breaking']}"
+                       if res["status"] == "completed"
                        else f"FAILED: {res.get('error')}")
                 log(f"  [{i}/{len(todo)}] {p.label}: {msg}  ({time.perf_counter() - start:.0f} s)")
                 returned.add(p.key)
@@ -254,7 +255,8 @@ def status_lines(out: Path) -> list[str]:
     for r in rows:
         extra = ""
         if r["status"] == "done":
-            extra = f"R/D = {output.number(r['R_over_D'])}, breaking {r['breaking']}, {output.number(r['wall_s'], '.0f')} s"
+            extra = (f"R/D = {output.number(r['R_over_D'])}, breaking {r['breaking']}, "
+                     f"{output.number(r['wall_s'], '.0f')} s")
         elif r["status"] == "failed":
             extra = str(r["error"])
         elif r["status"] == "running":

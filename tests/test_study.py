@@ -654,8 +654,24 @@ def test_against_law_divides_by_eq18_per_beach():
     line = next(ln for ln in "\n".join(report.against_law(mild)).splitlines() if ln.startswith("| 10 "))
     assert line.startswith("| 10 | 0.4 | 0.1 0.2 |")
     assert line.endswith(f"| 0.1 | {0.5 / linear_runup(0.1, 10.0):.4g} | {0.6 / linear_runup(0.1, 10.0):.4g} |")
-    steep = [dict(r, beta_deg=10.0, H_over_D=0.2) for r in rows[:1]]
-    assert "\n".join(report.against_law(steep)).splitlines()[-1].endswith("| – | – | – |")
+    above = [dict(r, beta_deg=10.0, H_over_D=0.2) for r in rows[:1]]
+    assert "\n".join(report.against_law(above)).splitlines()[-1].endswith("| – | – | – |")
+
+
+def test_fig3_draws_the_theory_where_it_holds_and_sizes_its_axis_by_the_runs():
+    """The dashed linear theory stops at the run-up breaking limit (Eq. 20: 0.444 on 30 deg, 0.0546 on 5 deg); the
+    axis ends at 1.25 times the largest finite run-up of model or paper."""
+    from uprush import report
+    from uprush.breaking import runup_breaking_limit
+    from uprush.linear_runup import linear_runup
+
+    for beta in (30.0, 5.0):
+        hd, r = report.theory_curve(beta)
+        assert hd[-1] == pytest.approx(runup_breaking_limit(beta), rel=1e-12)
+        assert r[-1] == pytest.approx(linear_runup(hd[-1], beta), rel=1e-12)
+    done = [dict(R_over_D=0.5), dict(R_over_D=float("nan"))]
+    assert report.runup_axis_top(done, [dict(paper_R_over_D=0.8), dict(paper_R_over_D=None)]) == pytest.approx(1.0)
+    assert report.runup_axis_top(done, []) == pytest.approx(0.625)
 
 
 def test_growth_exponent_fits_each_beach_and_the_lab():

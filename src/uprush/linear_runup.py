@@ -15,7 +15,7 @@ transform Phi(k) = H k / (2 gamma^2 sinh(pi k / (2 gamma))).  The maximum over t
 (long waves without dispersion; H is the incident wave's height at the toe, without its reflection).  On a plane
 beach without a toe (the long-beach regime) Synolakis showed with the Carrier-Greenspan transformation that the
 nonlinear shallow-water equations give the same maximum for a wave that does not break; with the toe of a steep
-beach (gamma X0 < 1) that equality is an assumption, not a theorem.
+beach (gamma X0 of order 1) that equality is an assumption, not a theorem.
 For a long beach (gamma X0 >> 1) the Bessel functions' asymptotic forms reduce it to the run-up law
 R/d = 2.831 sqrt(cot beta) (H/d)^(5/4) (Eq. 18 of Shadloo et al.); on steep beaches the exact integral lies
 above the law (11 % above it on 30 deg at H/d = 0.2) and tends to the standing wave's 2H of a vertical wall

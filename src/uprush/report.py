@@ -396,8 +396,8 @@ def against_law(rows) -> list[str]:
         held = [r for r in rs if r["H_over_D"] < runup_breaking_limit(beta)]
         exact = np.array([linear_runup(r["H_over_D"], beta) for r in held])
         theory = [" ".join(f"{r['H_over_D']:g}" for r in held) or "–",
-                  np.mean([r["R_over_D"] for r in held] / exact) if held else "–",
-                  np.mean([r["paper_R_over_D"] for r in held] / exact) if held else "–"]
+                  np.mean(np.array([r["R_over_D"] for r in held]) / exact) if held else "–",
+                  np.mean(np.array([r["paper_R_over_D"] for r in held]) / exact) if held else "–"]
         table.append([beta, depth, " ".join(f"{r['H_over_D']:g}" for r in rs), (model / law).mean(),
                       (model / law).min(), (model / law).max(), (paper / law).mean(), (paper / law).min(),
                       (paper / law).max(), *theory])
@@ -490,6 +490,21 @@ def similarity(rows) -> list[str]:
             "the run-to-run noise."]
 
 
+def theory_curve(beta_deg, n=10):
+    """Fig. 3's dashed curve: (H/D, the exact linear run-up) from H/D = 0.01 up to the run-up breaking limit
+    (Eq. 20), above which the theory does not hold."""
+    hd = np.linspace(0.01, min(runup_breaking_limit(beta_deg), 0.75), n)
+    return hd, np.array([linear_runup(h, beta_deg) for h in hd])
+
+
+def runup_axis_top(done, rows):
+    """Fig. 3's R/D axis: 1.25 times the largest finite run-up of the model or the paper (1 without any), so the law's
+    curves, far above the runs on mild beaches, do not squash them."""
+    measured = [r.get("R_over_D") for r in done] + [r.get("paper_R_over_D") for r in rows]
+    finite = [v for v in measured if v is not None and math.isfinite(v)]
+    return 1.25 * max(finite, default=0.8)
+
+
 def _fig3(s, out):
     fig, ax = plt.subplots(figsize=(6, 4))
     betas = sorted({r["beta_deg"] for r in s.done})
@@ -502,12 +517,10 @@ def _fig3(s, out):
         if pp:
             ax.plot(*zip(*pp), "s", mfc="none", color=c)
         ax.plot(hd, runup_law(hd, b), "-", color=c, lw=0.8)
-        below = np.linspace(0.01, min(runup_breaking_limit(b), hd[-1]), 10)  # where the theory holds
-        ax.plot(below, [linear_runup(h, b) for h in below], "--", color=c, lw=0.8)
+        ax.plot(*theory_curve(b), "--", color=c, lw=0.8)
     ax.set_xlabel("H/D")
     ax.set_ylabel("R/D")
-    measured = [r["R_over_D"] for r in s.done] + [r["paper_R_over_D"] for r in s.rows if r.get("paper_R_over_D")]
-    ax.set_ylim(0, 1.25 * max(measured, default=1.0))  # the runs, not the law's curves far beyond them on mild beaches
+    ax.set_ylim(0, runup_axis_top(s.done, s.rows))
     ax.legend(fontsize=7, title="filled: uprush, open: paper;\nlines: Eq. 18, dashed: linear theory\n"
               "(to the run-up breaking limit)", title_fontsize=7)
     ax.set_title(f"Fig. 3: run-up vs wave height ({s.tag})", fontsize=10)

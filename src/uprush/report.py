@@ -393,11 +393,11 @@ def against_law(rows) -> list[str]:
         law = np.array([runup_law(r["H_over_D"], beta) for r in rs])
         model = np.array([r["R_over_D"] for r in rs])
         paper = np.array([r["paper_R_over_D"] for r in rs])
-        held = [r for r in rs if r["H_over_D"] < runup_breaking_limit(beta)]
-        exact = np.array([linear_runup(r["H_over_D"], beta) for r in held])
-        theory = [" ".join(f"{r['H_over_D']:g}" for r in held) or "–",
-                  np.mean(np.array([r["R_over_D"] for r in held]) / exact) if held else "–",
-                  np.mean(np.array([r["paper_R_over_D"] for r in held]) / exact) if held else "–"]
+        exact = np.array([linear_runup(r["H_over_D"], beta) for r in rs])
+        held = np.array([r["H_over_D"] < runup_breaking_limit(beta) for r in rs])
+        theory = [" ".join(f"{r['H_over_D']:g}" for r, h in zip(rs, held) if h) or "–",
+                  (model / exact)[held].mean() if held.any() else "–",
+                  (paper / exact)[held].mean() if held.any() else "–"]
         table.append([beta, depth, " ".join(f"{r['H_over_D']:g}" for r in rs), (model / law).mean(),
                       (model / law).min(), (model / law).max(), (paper / law).mean(), (paper / law).min(),
                       (paper / law).max(), *theory])

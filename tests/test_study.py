@@ -340,6 +340,22 @@ def test_breaking_regime_is_taken_against_the_body_of_waters_runup_time(four, on
     assert dict(zip(table["key"], table["breaking"])) == expected
 
 
+def test_a_finished_case_is_not_run_again(four, on_cluster):
+    """run_case on a finished case (dask recomputing a result a dead worker held) returns its summary's result
+    and leaves its files as they are."""
+    from uprush import sweep
+
+    out, _ = on_cluster
+    spec, where = study.load(four)
+    p = study.plan(spec, 2, where).cases[0]
+    d = study.case_dir(out, p)
+    stamps = {f: f.stat().st_mtime_ns for f in d.iterdir() if f.is_file()}
+    s = json.loads((d / "summary.json").read_text())
+    res = sweep.run_case(p.case.to_toml(), str(d), 1)
+    assert res == {k: s.get(k) for k in sweep.RESULT_KEYS} and res["status"] == "completed"
+    assert {f: f.stat().st_mtime_ns for f in d.iterdir() if f.is_file()} == stamps
+
+
 def test_cost_estimate_orders_cases_as_they_ran(four, on_cluster):
     """The estimate a study uses to start its costliest cases first is within a factor 1.5 of the
     fluid particle-steps the cases took."""
@@ -386,6 +402,25 @@ def test_killed_worker_case_is_rerun_nothing_lost(four, one_by_one, tmp_path):
     assert proc.returncode == 0, log
     assert _table(out) == one_by_one  # the killed case was re-run (resumed) to the same result
     assert all(f"] {label}: R/D" in log for label in one_by_one)
+
+
+def test_cases_finished_on_a_killed_worker_are_kept(four, one_by_one, tmp_path):
+    """A worker that dies takes the results it held in memory with it; the study must not let dask recompute
+    a case that already finished there (that wiped its files and left it half-done in the table)."""
+    out = tmp_path / "s"
+    proc = _run_study(four, out)
+    deadline = time.monotonic() + 300
+    while not (list(out.glob("cases/*/summary.json")) and _running_cases(out)):  # one case done, one mid-way
+        assert proc.poll() is None and time.monotonic() < deadline
+        time.sleep(0.05)
+    done = {p: p.stat().st_mtime_ns for p in out.glob("cases/*/summary.json")}
+    for w in psutil.Process(proc.pid).children(recursive=True):
+        if "spawn" in " ".join(w.cmdline()):
+            w.send_signal(signal.SIGKILL)
+    log, _ = proc.communicate(timeout=600)
+    assert proc.returncode == 0, log
+    assert _table(out) == one_by_one, log
+    assert {p: p.stat().st_mtime_ns for p in done} == done  # the finished cases were not run again
 
 
 def test_interrupted_study_keeps_finished_cases(tmp_path, one_by_one):

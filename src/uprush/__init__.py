@@ -1,3 +1,3 @@
 """uprush: weakly compressible SPH of solitary-wave run-up (after Shadloo et al.)."""
 
-__version__ = "0.5.32"
+__version__ = "0.5.33"

@@ -4,9 +4,11 @@ scheduler (``scheduler``), or a batch system through dask-jobqueue (``cluster = 
 Each case is one task, ``run_case``, that a worker runs in the case's own directory
 of the results store (see ``study``): it writes the case's files atomically and,
 if the case was started before (a killed worker, an interrupted study), resumes it
-from its checkpoint.  A case that raises is recorded as failed, with its message, and
-does not stop the study.  If a worker dies mid-case, the scheduler gives the task to
-another worker (dask's ``allowed-failures``), which resumes it.
+from its checkpoint; a finished case is never run again.  The study lets go of each
+result as it arrives: dask would otherwise recompute the results a dying worker held.
+A case that raises is recorded as failed, with its message, and does not stop the study.
+If a worker dies mid-case, the scheduler gives the task to another worker (dask's
+``allowed-failures``), which resumes it.
 
 Workers run one case at a time, each with ``threads`` numba threads: on a local
 cluster the default is ``workers x threads <= cores`` (``local_workers``; more ``--workers`` share the cores).
@@ -14,6 +16,7 @@ cluster the default is ``workers x threads <= cores`` (``local_workers``; more `
 
 from __future__ import annotations
 
+import json
 import logging
 import math
 import os
@@ -38,6 +41,8 @@ def run_case(case_toml: str, directory: str, threads: int, checkpoint_every: str
     from .simulation import InstabilityError, Simulation
 
     d = Path(directory)
+    if study_mod.case_status(d) == "done":  # dask recomputing a result a dead worker held: the files have it
+        return {k: json.loads((d / "summary.json").read_text()).get(k) for k in RESULT_KEYS}
     numba.set_num_threads(max(1, min(threads, numba.config.NUMBA_NUM_THREADS)))
     every = checkpoint.Every.parse(checkpoint_every)
     try:
@@ -176,12 +181,13 @@ def run(out: Path, plan: study_mod.Plan, opts: ClusterOptions, checkpoint_every:
             start = time.perf_counter()
             returned, finished = set(), set()  # keys of the cases back from the workers; of those that completed
             for i, fut in enumerate(as_completed(futures), 1):
-                p = futures[fut]
+                p = futures.pop(fut)
                 try:
                     res = fut.result()
                 except Exception as err:  # noqa: BLE001 - e.g. the worker died more than allowed-failures times
                     res = {"status": "failed", "error": f"{type(err).__name__}: {err}"}
                     output.write_json(study_mod.case_dir(out, p) / "error.json", res)
+                fut.release()  # else a worker that dies later takes the result with it and dask runs the case again
                 msg = (f"R/D = {output.number(res['R_over_D'])}, breaking {res['breaking']}"
                        if res["status"] == "completed"
                        else f"FAILED: {res.get('error')}")

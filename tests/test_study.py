@@ -340,20 +340,35 @@ def test_breaking_regime_is_taken_against_the_body_of_waters_runup_time(four, on
     assert dict(zip(table["key"], table["breaking"])) == expected
 
 
-def test_a_finished_case_is_not_run_again(four, on_cluster):
+def test_a_finished_case_is_not_run_again(four, on_cluster, tmp_path):
     """run_case on a finished case (dask recomputing a result a dead worker held) returns its summary's result
     and leaves its files as they are."""
+    import shutil
+
     from uprush import sweep
 
     out, _ = on_cluster
     spec, where = study.load(four)
     p = study.plan(spec, 2, where).cases[0]
-    d = study.case_dir(out, p)
-    stamps = {f: f.stat().st_mtime_ns for f in d.iterdir() if f.is_file()}
+    d = tmp_path / "case"
+    shutil.copytree(study.case_dir(out, p), d)
+    stamps = {f: f.stat().st_mtime_ns for f in d.rglob("*")}
     s = json.loads((d / "summary.json").read_text())
     res = sweep.run_case(p.case.to_toml(), str(d), 1)
     assert res == {k: s.get(k) for k in sweep.RESULT_KEYS} and res["status"] == "completed"
-    assert {f: f.stat().st_mtime_ns for f in d.iterdir() if f.is_file()} == stamps
+    assert {f: f.stat().st_mtime_ns for f in d.rglob("*")} == stamps
+
+
+def test_a_study_with_an_unfinished_case_does_not_exit_0(four, tmp_path, monkeypatch):
+    """If the cluster hands back fewer finished cases than were chosen (as a worker dying at the wrong moment
+    once did), the study names them and exits 1, not 0 with holes in its table."""
+    from uprush import sweep
+
+    monkeypatch.setattr(sweep, "run", lambda out, plan, *a, **k: study.table(out, plan))  # runs nothing
+    res = CliRunner().invoke(app, ["study", str(four), "--out", str(tmp_path / "s"), "--no-progress",
+                                   "--only", "HD0.2", "--only", "HD0.3"])
+    assert res.exit_code == 1, res.output
+    assert "NOT FINISHED: HD0.2, HD0.3 (in the table without results)" in res.output
 
 
 def test_cost_estimate_orders_cases_as_they_ran(four, on_cluster):
@@ -414,9 +429,10 @@ def test_cases_finished_on_a_killed_worker_are_kept(four, one_by_one, tmp_path):
         assert proc.poll() is None and time.monotonic() < deadline
         time.sleep(0.05)
     done = {p: p.stat().st_mtime_ns for p in out.glob("cases/*/summary.json")}
-    for w in psutil.Process(proc.pid).children(recursive=True):
-        if "spawn" in " ".join(w.cmdline()):
-            w.send_signal(signal.SIGKILL)
+    workers = [w for w in psutil.Process(proc.pid).children(recursive=True) if "spawn" in " ".join(w.cmdline())]
+    assert len(workers) == 2, workers
+    for w in workers:
+        w.send_signal(signal.SIGKILL)
     log, _ = proc.communicate(timeout=600)
     assert proc.returncode == 0, log
     assert _table(out) == one_by_one, log

@@ -1,7 +1,7 @@
 """Command line: ``uprush run``, ``cases``, ``show`` (one case); ``study``, ``studies``,
 ``report`` (the paper's studies).
 
-Exit codes: 0 done, 1 a study with a failed case (its other cases ran), 2 bad input (case file, options,
+Exit codes: 0 done, 1 a study with a failed or unfinished case (its other cases ran), 2 bad input (case file, options,
 output directory: nothing was
 written), 3 the run went unstable (``summary.json`` says why), 4 the output could not
 be written (disk full, permissions), 130 interrupted (a checkpoint was written; a second interrupt stops at once
@@ -300,12 +300,17 @@ def study(
         except KeyboardInterrupt:
             raise typer.Exit(130) from None
         failed = [r for r in rows if r["status"] == "failed"]
+        keys = {p.key for p in chosen}
+        unfinished = [r["label"] for r in rows if r.get("key") in keys and r["status"] not in ("done", "failed")]
         typer.echo(f"  table: {out / 'table.csv'} ({len(rows)} rows, {len(failed)} failed)")
+        if unfinished:
+            typer.echo(f"  NOT FINISHED: {', '.join(unfinished)} (in the table without results); run the same command "
+                       "again to finish them")
         if report:
             from . import report as report_mod
 
             typer.echo(f"  report: {report_mod.build(out, lab)}")  # the folder found before the cases ran
-        if failed:
+        if failed or unfinished:
             raise typer.Exit(1)
 
 

@@ -4,8 +4,9 @@ scheduler (``scheduler``), or a batch system through dask-jobqueue (``cluster = 
 Each case is one task, ``run_case``, that a worker runs in the case's own directory
 of the results store (see ``study``): it writes the case's files atomically and,
 if the case was started before (a killed worker, an interrupted study), resumes it
-from its checkpoint; a finished case is never run again.  The study lets go of each
-result as it arrives: dask would otherwise recompute the results a dying worker held.
+from its checkpoint; a finished case is never run again (``run_case`` returns what its
+``summary.json`` says).  The study lets go of each result as it arrives, so that dask
+does not recompute the results a dying worker held.
 A case that raises is recorded as failed, with its message, and does not stop the study.
 If a worker dies mid-case, the scheduler gives the task to another worker (dask's
 ``allowed-failures``), which resumes it.
@@ -42,7 +43,7 @@ def run_case(case_toml: str, directory: str, threads: int, checkpoint_every: str
 
     d = Path(directory)
     if study_mod.case_status(d) == "done":  # dask recomputing a result a dead worker held: the files have it
-        return {k: json.loads((d / "summary.json").read_text()).get(k) for k in RESULT_KEYS}
+        return finished_result(d)
     numba.set_num_threads(max(1, min(threads, numba.config.NUMBA_NUM_THREADS)))
     every = checkpoint.Every.parse(checkpoint_every)
     try:
@@ -63,6 +64,12 @@ def run_case(case_toml: str, directory: str, threads: int, checkpoint_every: str
         msg = f"{type(err).__name__}: {err}"
         output.write_json(d / "error.json", {"status": "failed", "error": msg, "traceback": traceback.format_exc()})
         return {"status": "failed", "error": msg}
+    return {k: s.get(k) for k in RESULT_KEYS}
+
+
+def finished_result(d: Path) -> dict:
+    """What ``run_case`` returns, read from a finished case's ``summary.json``."""
+    s = json.loads((Path(d) / "summary.json").read_text())
     return {k: s.get(k) for k in RESULT_KEYS}
 
 
@@ -185,8 +192,12 @@ def run(out: Path, plan: study_mod.Plan, opts: ClusterOptions, checkpoint_every:
                 try:
                     res = fut.result()
                 except Exception as err:  # noqa: BLE001 - e.g. the worker died more than allowed-failures times
-                    res = {"status": "failed", "error": f"{type(err).__name__}: {err}"}
-                    output.write_json(study_mod.case_dir(out, p) / "error.json", res)
+                    d = study_mod.case_dir(out, p)
+                    if study_mod.case_status(d) == "done":  # it died after the case had finished
+                        res = finished_result(d)
+                    else:
+                        res = {"status": "failed", "error": f"{type(err).__name__}: {err}"}
+                        output.write_json(d / "error.json", res)
                 fut.release()  # else a worker that dies later takes the result with it and dask runs the case again
                 msg = (f"R/D = {output.number(res['R_over_D'])}, breaking {res['breaking']}"
                        if res["status"] == "completed"

@@ -536,12 +536,13 @@ class Simulation:
         }
 
     def write_outputs(self, summary):
+        """The tables, the paddle figure, then ``summary.json``: last, since its status marks the run done."""
         d = self.out_dir
         self.write_tables()
-        output.write_json(d / "summary.json", summary)
         ts = np.array([[r[0], r[4], r[5]] for r in self.rows]) if self.rows else np.zeros((0, 3))
         paddle_figure(d / "paddle.png", self.model.wave, ts[:, 0], ts[:, 1] - self.model.tank.x_piston, ts[:, 2],
                       title=f"{self.case.name} ({self.case.dim}-D): paddle motion")
+        output.write_json(d / "summary.json", summary)
 
 
 class _Progress:

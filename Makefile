@@ -23,11 +23,15 @@ test: setup          ## set up, lint (ruff) and run the test suite
 bench: setup         ## 3-D throughput benchmark (particle-steps/s, pair interactions/s)
 	$(BIN)/python benchmarks/bench_forces.py
 
-# a study with a failed case exits 1; the leading '-' carries on, and the report lists the failure
+# a study with a failed case exits 1; the leading '-' carries on, and the report lists the failure.
+# Table 1's two finest levels run three times each: its criterion (< 3 %) is on their means, since one draw at
+# Delta = 0.01 m spreads by 4 % (0.5.32: three draws 0.2966, 0.2725, 0.2872; 16 min 41 s for the four extra runs)
 validate: setup      ## the slow tests, the 2-D versions of the four studies and their report, into runs/validate
 	-$(BIN)/python -m pytest -q -m slow
 	-$(BIN)/uprush study bp4 --dim 2 --out runs/validate/bp4-2d --no-progress
 	-$(BIN)/uprush study convergence --dim 2 --out runs/validate/convergence-2d --no-progress
+	-$(BIN)/uprush study convergence --dim 2 --realisations 3 --only dx0.015 --only dx0.01 \
+		--out runs/validate/convergence-2d --no-progress
 	-$(BIN)/uprush study viscosity --dim 2 --out runs/validate/viscosity-2d --no-progress
 	-$(BIN)/uprush study parameter --dim 2 --out runs/validate/parameter-2d --no-progress
 	$(BIN)/uprush report runs/validate

@@ -2,7 +2,6 @@
 study is killed, finished cases never recomputed, a report produced, batch job scripts as submitted."""
 
 import json
-import re
 import signal
 import subprocess
 import sys
@@ -439,21 +438,36 @@ def test_cases_finished_on_a_killed_worker_are_kept(four, one_by_one, tmp_path):
     assert {p: p.stat().st_mtime_ns for p in done} == done  # the finished cases were not run again
 
 
+def _mid_way(out: Path) -> list[Path]:
+    """Running cases whose last checkpoint is at most half way through their 1 s."""
+    from uprush import checkpoint
+
+    return [d for d in _running_cases(out) if (checkpoint.time_of(d / "checkpoint.h5") or 1.0) <= 0.5]
+
+
 def test_interrupted_study_keeps_finished_cases(tmp_path, one_by_one):
+    """Ctrl-C keeps the finished cases and stops the running ones at their next step, each with a checkpoint
+    (not run on to their end, nor killed back to their last periodic checkpoint); the same command goes on."""
+    from uprush import checkpoint
+
     path = _study(tmp_path, [0.2, 0.25, 0.3, 0.35], name="tiny4")
     out = tmp_path / "s"
     proc = _run_study(path, out)
     deadline = time.monotonic() + 300
-    while not list(out.glob("cases/*/summary.json")):
+    while not (list(out.glob("cases/*/summary.json")) and _mid_way(out)):
         assert proc.poll() is None and time.monotonic() < deadline
-        time.sleep(0.05)
+        time.sleep(0.02)
+    mid = _mid_way(out)[0]
     proc.send_signal(signal.SIGINT)
     first, _ = proc.communicate(timeout=120)
+    assert proc.returncode == 130, first
     done = {p: p.stat().st_mtime_ns for p in out.glob("cases/*/summary.json")
             if json.loads(p.read_text())["status"] == "completed"}
     assert done
-    left = re.search(r"interrupted: (\d+) of the 4 case\(s\) to run unfinished", first)
-    assert left and 1 <= int(left.group(1)) <= 4 - len(done) + 1, first  # a case may finish as the study stops
+    assert f"interrupted: {4 - len(done)} of the 4 case(s) to run unfinished" in first, first
+    assert json.loads((mid / "summary.json").read_text())["status"] == "interrupted", first
+    assert checkpoint.time_of(mid / "checkpoint.h5") < 1.0  # stopped mid-way, not run on to the end
+    assert not (out / ".stop").exists()
     proc = _run_study(path, out)
     log, _ = proc.communicate(timeout=600)
     assert proc.returncode == 0, log

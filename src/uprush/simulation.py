@@ -13,8 +13,9 @@ A run that goes unstable (non-finite values, density out of band, a collapsing
 time step, a particle leaving the domain, a wall that no longer holds the water) stops with ``InstabilityError`` saying
 when, where and what; ``summary.json`` then has ``status = "failed"`` and the
 reason, and ``last_good.vtu`` the particles at the last sample that passed every
-check.  SIGINT (Ctrl-C) or SIGTERM stops at the end of the current step with a checkpoint
-and raises ``Interrupted``; ``Simulation.resume`` continues from the checkpoint.
+check.  SIGINT (Ctrl-C) or SIGTERM, or ``request_stop`` (from a callback or another thread),
+stops at the end of the current step with a checkpoint and raises ``Interrupted``;
+``Simulation.resume`` continues from the checkpoint.
 """
 
 from __future__ import annotations
@@ -311,6 +312,11 @@ class Simulation:
         sim = cls(model, out_dir=out_dir, **kwargs)
         sim.set_state(sim_state)
         return sim
+
+    def request_stop(self):
+        """Stop at the end of the current step with a checkpoint and raise ``Interrupted``, as SIGINT does (a study's
+        worker, which gets no signal, calls it from a watcher thread: ``sweep``)."""
+        self._stop = True
 
     def thread_caveat(self) -> str | None:
         """What a resume with another thread count changes, or None: the rate loop's sums depend on the thread

@@ -9,7 +9,11 @@ from its checkpoint; a finished case is never run again (``run_case`` returns wh
 does not recompute the results a dying worker held.
 A case that raises is recorded as failed, with its message, and does not stop the study.
 If a worker dies mid-case, the scheduler gives the task to another worker (dask's
-``allowed-failures``), which resumes it.
+``allowed-failures``), which resumes it.  An interrupted study (Ctrl-C, or a batch system's
+TERM) asks its running cases to stop through a file in the store (``STOP_FILE``, which every
+worker sees, as it sees the store): each stops at its next step with a checkpoint, and the
+study waits for them before it closes the cluster, so no case loses the work since its last
+periodic checkpoint.
 
 Workers run one case at a time, each with ``threads`` numba threads: on a local
 cluster the default is ``workers x threads <= cores`` (``local_workers``; more ``--workers`` share the cores).
@@ -21,6 +25,7 @@ import json
 import logging
 import math
 import os
+import threading
 import time
 import traceback
 from dataclasses import dataclass
@@ -31,21 +36,30 @@ from . import study as study_mod
 
 #: what a worker reports back (the full summary is in the case directory)
 RESULT_KEYS = ("status", "R_over_D", "breaking", "steps", "wall_s", "error")
+#: in the study's store while an interrupted study stops its running cases
+STOP_FILE = ".stop"
+#: how long an interrupted study waits for its running cases to checkpoint and stop (s)
+STOP_WAIT_S = 300.0
 
 
-def run_case(case_toml: str, directory: str, threads: int, checkpoint_every: str = "2min") -> dict:
-    """Run (or resume) one case in ``directory``; never raises for a failing case."""
+def run_case(case_toml: str, directory: str, threads: int, checkpoint_every: str = "2min",
+             stop_file: str | None = None) -> dict:
+    """Run (or resume) one case in ``directory``; never raises for a failing case.  Once ``stop_file`` exists the
+    case stops at its next step with a checkpoint (status ``interrupted``; a case not yet started does not start)."""
     import numba
 
     from . import case as case_mod
     from .model import Model
-    from .simulation import InstabilityError, Simulation
+    from .simulation import InstabilityError, Interrupted, Simulation
 
     d = Path(directory)
     if study_mod.case_status(d) == "done":  # dask recomputing a result a dead worker held: the files have it
         return finished_result(d)
+    if stop_file and Path(stop_file).exists():
+        return {"status": "interrupted", "error": "the study was stopped before this case started"}
     numba.set_num_threads(max(1, min(threads, numba.config.NUMBA_NUM_THREADS)))
     every = checkpoint.Every.parse(checkpoint_every)
+    watch = None
     try:
         if rundir.resumable(d) and study_mod.case_status(d) == "running":
             sim = Simulation.resume(d, Model, checkpoint_every=every)
@@ -57,14 +71,41 @@ def run_case(case_toml: str, directory: str, threads: int, checkpoint_every: str
             output.atomic_write_text(d / rundir.CASE_FILE, case_toml)
             sim = Simulation(Model(c), out_dir=d, checkpoint_every=every)
         sim.callbacks.append(_ProgressLog(d.name, sim.model.case.name, sim.model.resolved.end_time))
+        watch = _StopWatch(Path(stop_file), sim) if stop_file else None
         s = sim.run()
+    except Interrupted as err:  # summary.json says interrupted; the checkpoint resumes it
+        return {"status": "interrupted", "error": str(err)}
     except InstabilityError as err:  # summary.json already says failed, and why
         return {"status": "failed", "error": str(err)}
     except Exception as err:  # noqa: BLE001 - any failure of one case is recorded, the study goes on
         msg = f"{type(err).__name__}: {err}"
         output.write_json(d / "error.json", {"status": "failed", "error": msg, "traceback": traceback.format_exc()})
         return {"status": "failed", "error": msg}
+    finally:
+        if watch:
+            watch.close()
     return {k: s.get(k) for k in RESULT_KEYS}
+
+
+class _StopWatch:
+    """A thread that asks ``sim`` to stop (``Simulation.request_stop``: at its next step, with a checkpoint) once
+    ``flag`` exists; it looks every ``every`` seconds until ``close``."""
+
+    def __init__(self, flag: Path, sim, every: float = 0.2):
+        self.flag, self.sim, self.every = flag, sim, every
+        self.done = threading.Event()
+        self.thread = threading.Thread(target=self._watch, name="uprush-stop-watch", daemon=True)
+        self.thread.start()
+
+    def _watch(self):
+        while not self.done.wait(self.every):
+            if self.flag.exists():
+                self.sim.request_stop()
+                return
+
+    def close(self):
+        self.done.set()
+        self.thread.join()
 
 
 def finished_result(d: Path) -> dict:
@@ -174,6 +215,8 @@ def run(out: Path, plan: study_mod.Plan, opts: ClusterOptions, checkpoint_every:
         picked += f" (realisations 0 .. {realisations - 1} of each; the store holds more, which its table lists)"
     log(f"study: {len(planned)} case(s){picked}, {len(chosen) - len(todo)} done already, {len(todo)} to run")
     if todo:
+        stop = out / STOP_FILE
+        stop.unlink(missing_ok=True)  # left by a study stopped harder than _stop_running_cases allows
         client, what = client_for(opts)
         log(f"  running on {what}; dashboard: {client.dashboard_link or 'off'}")
         _log_forecast(out, plan, todo, opts, client, log)
@@ -181,7 +224,8 @@ def run(out: Path, plan: study_mod.Plan, opts: ClusterOptions, checkpoint_every:
         try:
             futures = {
                 client.submit(run_case, p.case.to_toml(), str(study_mod.case_dir(out, p)), opts.threads,
-                              checkpoint_every, key=f"case-{p.label}-{p.key}", pure=False, priority=len(todo) - k): p
+                              checkpoint_every, str(stop), key=f"case-{p.label}-{p.key}", pure=False,
+                              priority=len(todo) - k): p
                 for k, p in enumerate(todo)
             }
             bar = _Bar(len(todo)) if progress else None
@@ -214,6 +258,7 @@ def run(out: Path, plan: study_mod.Plan, opts: ClusterOptions, checkpoint_every:
             if bar:
                 bar.close()
         except KeyboardInterrupt:
+            _stop_running_cases(stop, list(futures), log)
             left = sum(study_mod.case_status(study_mod.case_dir(out, p)) != "done" for p in todo)
             log(f"  interrupted: {left} of the {len(todo)} case(s) to run unfinished; run the same command again "
                 "to continue (started cases resume from their checkpoints)")
@@ -223,7 +268,22 @@ def run(out: Path, plan: study_mod.Plan, opts: ClusterOptions, checkpoint_every:
             client.close()
             if cluster is not None:
                 cluster.close()
+            stop.unlink(missing_ok=True)
     return study_mod.table(out, plan)
+
+
+def _stop_running_cases(stop: Path, outstanding: list, log):
+    """After Ctrl-C: write ``stop`` so that the running cases stop at their next step with a checkpoint (and the
+    queued ones do not start), and wait up to ``STOP_WAIT_S`` for them to come back; a second Ctrl-C stops the
+    wait (the cases then keep their last periodic checkpoint)."""
+    from dask.distributed import wait
+
+    output.atomic_write_text(stop, "the study was interrupted: running cases stop at their next step\n")
+    log("  stopping: each running case stops at its next step with a checkpoint (Ctrl-C again to stop at once)")
+    try:
+        wait(outstanding, timeout=STOP_WAIT_S)
+    except (KeyboardInterrupt, TimeoutError):
+        log("  not waiting any longer: a case still running resumes from its last periodic checkpoint")
 
 
 def _log_forecast(out, plan, todo, opts, client, log, finished: frozenset[str] = frozenset()):

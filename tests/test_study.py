@@ -438,11 +438,12 @@ def test_cases_finished_on_a_killed_worker_are_kept(four, one_by_one, tmp_path):
     assert {p: p.stat().st_mtime_ns for p in done} == done  # the finished cases were not run again
 
 
-def _mid_way(out: Path) -> list[Path]:
-    """Running cases whose last checkpoint is at most half way through their 1 s."""
+def _early(out: Path) -> list[Path]:
+    """Running cases whose last checkpoint is in the first 0.3 s of their 1 s."""
     from uprush import checkpoint
 
-    return [d for d in _running_cases(out) if (checkpoint.time_of(d / "checkpoint.h5") or 1.0) <= 0.5]
+    times = {d: checkpoint.time_of(d / "checkpoint.h5") for d in _running_cases(out)}
+    return [d for d, t in times.items() if t is not None and t <= 0.3]
 
 
 def test_interrupted_study_keeps_finished_cases(tmp_path, one_by_one):
@@ -454,10 +455,10 @@ def test_interrupted_study_keeps_finished_cases(tmp_path, one_by_one):
     out = tmp_path / "s"
     proc = _run_study(path, out)
     deadline = time.monotonic() + 300
-    while not (list(out.glob("cases/*/summary.json")) and _mid_way(out)):
+    while not (list(out.glob("cases/*/summary.json")) and _early(out)):
         assert proc.poll() is None and time.monotonic() < deadline
         time.sleep(0.02)
-    mid = _mid_way(out)[0]
+    mid = _early(out)[0]
     proc.send_signal(signal.SIGINT)
     first, _ = proc.communicate(timeout=120)
     assert proc.returncode == 130, first

@@ -62,7 +62,7 @@ class InstabilityError(RuntimeError):
 
 
 class Interrupted(Exception):
-    """The run was stopped by SIGINT or SIGTERM after writing a checkpoint at time ``t``."""
+    """The run was stopped (SIGINT, SIGTERM or ``Simulation.request_stop``) after a checkpoint at time ``t``."""
 
     def __init__(self, t: float, path):
         self.t, self.path = t, path

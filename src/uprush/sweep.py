@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import json
 import logging
+from asyncio import CancelledError
 import math
 import os
 import threading
@@ -220,14 +221,15 @@ def run(out: Path, plan: study_mod.Plan, opts: ClusterOptions, checkpoint_every:
         client, what = client_for(opts)
         log(f"  running on {what}; dashboard: {client.dashboard_link or 'off'}")
         _log_forecast(out, plan, todo, opts, client, log)
-        client.run(_ignore_sigint)  # Ctrl-C stops the study here, not the cases mid-write on the workers
+        # Ctrl-C stops the study here, and the study stops the cases (_stop_running_cases), not the signal mid-write;
+        # the local workers ignore TERM too, which a batch job running the study sends to all its processes
+        client.run(_ignore_interrupts, not (opts.scheduler or opts.cluster))
+        futures = {}
         try:
-            futures = {
-                client.submit(run_case, p.case.to_toml(), str(study_mod.case_dir(out, p)), opts.threads,
-                              checkpoint_every, str(stop), key=f"case-{p.label}-{p.key}", pure=False,
-                              priority=len(todo) - k): p
-                for k, p in enumerate(todo)
-            }
+            for k, p in enumerate(todo):
+                futures[client.submit(run_case, p.case.to_toml(), str(study_mod.case_dir(out, p)), opts.threads,
+                                      checkpoint_every, str(stop), key=f"case-{p.label}-{p.key}", pure=False,
+                                      priority=len(todo) - k)] = p
             bar = _Bar(len(todo)) if progress else None
             start = time.perf_counter()
             returned, finished = set(), set()  # keys of the cases back from the workers; of those that completed
@@ -282,8 +284,9 @@ def _stop_running_cases(stop: Path, outstanding: list, log):
     log("  stopping: each running case stops at its next step with a checkpoint (Ctrl-C again to stop at once)")
     try:
         wait(outstanding, timeout=STOP_WAIT_S)
-    except (KeyboardInterrupt, TimeoutError):
-        log("  not waiting any longer: a case still running resumes from its last periodic checkpoint")
+    except (KeyboardInterrupt, TimeoutError, CancelledError, Exception) as err:  # noqa: BLE001 - the study stops
+        why = "" if isinstance(err, KeyboardInterrupt) else f" ({type(err).__name__}: {err})"
+        log(f"  not waiting any longer{why}: a case still running resumes from its last periodic checkpoint")
 
 
 def _log_forecast(out, plan, todo, opts, client, log, finished: frozenset[str] = frozenset()):
@@ -298,10 +301,14 @@ def _log_forecast(out, plan, todo, opts, client, log, finished: frozenset[str] =
         log(f"  forecast{f' of the {len(todo)} case(s) left' if finished else ''}: {total}")
 
 
-def _ignore_sigint():
+def _ignore_interrupts(term: bool):
+    """On a worker: ignore SIGINT, and SIGTERM if ``term`` (the study's own local workers; the nanny ends them
+    with SIGKILL)."""
     import signal
 
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    if term:
+        signal.signal(signal.SIGTERM, signal.SIG_IGN)
 
 
 class _Bar:

@@ -370,6 +370,22 @@ def test_a_study_with_an_unfinished_case_does_not_exit_0(four, tmp_path, monkeyp
     assert "NOT FINISHED: HD0.2, HD0.3 (in the table without results)" in res.output
 
 
+def test_a_second_study_in_a_store_in_use_is_refused(four, tmp_path):
+    """While one process runs a study in a store, another `uprush study` there is refused before any work, naming
+    the holder; once the holder is gone the store is free again (the lock is the system's, released with it)."""
+    import os
+
+    out = tmp_path / "s"
+    with study.exclusive(out):
+        res = CliRunner().invoke(app, ["study", str(four), "--out", str(out), "--no-progress", "--only", "HD0.2"])
+        assert res.exit_code == 2, res.output
+        assert f"another uprush study is running in it (pid {os.getpid()} on " in res.output
+        assert not (out / study.STUDY_FILE).exists() and not (out / "cases").exists()
+    res = CliRunner().invoke(app, ["study", str(four), "--out", str(out), "--no-progress", "--only", "HD0.2",
+                                   "--workers", "1"])
+    assert res.exit_code == 0, res.output
+
+
 def test_cost_estimate_orders_cases_as_they_ran(four, on_cluster):
     """The estimate a study uses to start its costliest cases first is within a factor 1.5 of the
     fluid particle-steps the cases took."""

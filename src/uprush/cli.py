@@ -288,30 +288,31 @@ def study(
             if lab is None and spec.kind == "bp4":
                 _fail(2, "--report: the bp4 study's report compares with the laboratory data, and none was found; "
                          "give --validation PATH (the folder with the Synolakis 1987 files) or set $UPRUSH_VALIDATION")
-        study_mod.claim(out, spec, dim, where)
-        typer.echo(f"uprush study {spec.name} ({dim}-D) into {out}")
-        if other:
-            typer.echo(f"  --set {', '.join(other)}: another experiment than the one the paper's numbers are for; the "
-                       f"table and the report leave them out")
-        signal.signal(signal.SIGTERM, signal.default_int_handler)  # a batch system's TERM stops it like Ctrl-C
-        try:
-            rows = sweep.run(out, plan, opts, checkpoint_every=checkpoint_every, progress=progress, log=typer.echo,
-                             only=only or [], realisations=runs)
-        except KeyboardInterrupt:
-            raise typer.Exit(130) from None
-        failed = [r for r in rows if r["status"] == "failed"]
-        keys = {p.key for p in chosen}
-        unfinished = [r["label"] for r in rows if r.get("key") in keys and r["status"] not in ("done", "failed")]
-        typer.echo(f"  table: {out / 'table.csv'} ({len(rows)} rows, {len(failed)} failed)")
-        if unfinished:
-            typer.echo(f"  NOT FINISHED: {', '.join(unfinished)} (in the table without results); run the same command "
-                       "again to finish them")
-        if report:
-            from . import report as report_mod
+        with study_mod.exclusive(out):  # one study process per store
+            study_mod.claim(out, spec, dim, where)
+            typer.echo(f"uprush study {spec.name} ({dim}-D) into {out}")
+            if other:
+                typer.echo(f"  --set {', '.join(other)}: another experiment than the one the paper's numbers are "
+                           f"for; the table and the report leave them out")
+            signal.signal(signal.SIGTERM, signal.default_int_handler)  # a batch system's TERM stops it like Ctrl-C
+            try:
+                rows = sweep.run(out, plan, opts, checkpoint_every=checkpoint_every, progress=progress, log=typer.echo,
+                                 only=only or [], realisations=runs)
+            except KeyboardInterrupt:
+                raise typer.Exit(130) from None
+            failed = [r for r in rows if r["status"] == "failed"]
+            keys = {p.key for p in chosen}
+            unfinished = [r["label"] for r in rows if r.get("key") in keys and r["status"] not in ("done", "failed")]
+            typer.echo(f"  table: {out / 'table.csv'} ({len(rows)} rows, {len(failed)} failed)")
+            if unfinished:
+                typer.echo(f"  NOT FINISHED: {', '.join(unfinished)} (in the table without results); run the same "
+                           "command again to finish them")
+            if report:
+                from . import report as report_mod
 
-            typer.echo(f"  report: {report_mod.build(out, lab)}")  # the folder found before the cases ran
-        if failed or unfinished:
-            raise typer.Exit(1)
+                typer.echo(f"  report: {report_mod.build(out, lab)}")  # the folder found before the cases ran
+            if failed or unfinished:
+                raise typer.Exit(1)
 
 
 @app.command()

@@ -384,6 +384,12 @@ def test_a_second_study_in_a_store_in_use_is_refused(four, tmp_path):
     res = CliRunner().invoke(app, ["study", str(four), "--out", str(out), "--no-progress", "--only", "HD0.2",
                                    "--workers", "1"])
     assert res.exit_code == 0, res.output
+    theirs = tmp_path / "theirs"  # a folder of someone's files: refused, and left as it was
+    theirs.mkdir()
+    (theirs / "notes.txt").write_text("mine")
+    res = CliRunner().invoke(app, ["study", str(four), "--out", str(theirs), "--no-progress"])
+    assert res.exit_code == 2 and "is not empty and holds no uprush study" in res.output, res.output
+    assert [p.name for p in theirs.iterdir()] == ["notes.txt"]
 
 
 def test_cost_estimate_orders_cases_as_they_ran(four, on_cluster):

@@ -288,7 +288,8 @@ def study(
             if lab is None and spec.kind == "bp4":
                 _fail(2, "--report: the bp4 study's report compares with the laboratory data, and none was found; "
                          "give --validation PATH (the folder with the Synolakis 1987 files) or set $UPRUSH_VALIDATION")
-        with study_mod.exclusive(out):  # one study process per store
+        study_mod.check_store(out, spec, dim, where)  # a store it refuses is left as it is, .lock and all
+        with study_mod.exclusive(out, log=typer.echo):  # one study process per store (claim checks it again)
             study_mod.claim(out, spec, dim, where)
             typer.echo(f"uprush study {spec.name} ({dim}-D) into {out}")
             if other:

@@ -473,11 +473,13 @@ def _dropped(out: Path, old: StudySpec, new: StudySpec, dim: int, where: Path | 
 
 
 @contextlib.contextmanager
-def exclusive(out: Path):
+def exclusive(out: Path, log=print):
     """Hold the store ``out`` while this process runs a study in it, so that a second study there (another
     terminal, a job submitted twice) is refused rather than running the same cases in the same directories: an
     advisory lock on ``out/LOCK_FILE`` (``fcntl.flock``), which the system releases when the process ends, however it
-    ends.  ``StudyError`` names the holder; on a file system without locks the study goes on unlocked."""
+    ends.  ``StudyError`` names the holder; on a file system without locks the study goes on unlocked, and says so
+    (a file system whose locks are local to one node, such as NFS mounted with local_lock, cannot refuse a study
+    run from another node)."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     with open(out / LOCK_FILE, "a+") as f:
@@ -488,8 +490,8 @@ def exclusive(out: Path):
             holder = f.read().strip() or "another process"
             raise StudyError([f"--out {out}: another uprush study is running in it ({holder}); wait for it to end "
                               "or stop it, then run this command again"]) from None
-        except OSError:
-            pass  # a file system without locks (some network file systems)
+        except OSError as err:  # a file system without locks (some network file systems)
+            log(f"  {out}: this file system takes no lock ({err}); a second study started here would not be refused")
         else:
             f.truncate(0)
             f.write(f"pid {os.getpid()} on {socket.gethostname()}\n")

@@ -233,6 +233,29 @@ def test_failed_run_is_kept_unless_overwritten(tiny, uninterrupted, tmp_path):
     assert json.loads((out / "summary.json").read_text())["status"] == "failed"
 
 
+def test_a_second_run_in_a_directory_in_use_is_refused(tiny, uninterrupted, tmp_path):
+    """While one process runs in a directory (here: holds it, ``rundir.exclusive``), a second `uprush run` there is
+    refused, naming the holder, and leaves the first one's files alone (a run before its first checkpoint would
+    otherwise be cleared and run beside it); so is `--resume`; and `--resume` of no directory creates none."""
+    out = tmp_path / "busy"
+    args = ["run", str(tiny), "--out", str(out), "--no-progress", "--set", "time.max_steps=3"]
+    assert CliRunner().invoke(app, args).exit_code == 0
+    for name in ("summary.json", "checkpoint.h5"):  # as a run still before its first checkpoint
+        (out / name).unlink()
+    with rundir.exclusive(out):
+        stamps = {p: p.stat().st_mtime_ns for p in out.rglob("*") if p.is_file()}
+        result = CliRunner().invoke(app, args)
+        assert result.exit_code == 2, result.output
+        assert f"another uprush run is running in it (pid {os.getpid()} on " in result.output
+        assert {p: p.stat().st_mtime_ns for p in out.rglob("*") if p.is_file()} == stamps
+    with rundir.exclusive(uninterrupted):
+        result = CliRunner().invoke(app, ["run", "--resume", str(uninterrupted), "--no-progress"])
+        assert result.exit_code == 2 and "another uprush run is running in it" in result.output
+    result = CliRunner().invoke(app, ["run", "--resume", str(tmp_path / "none"), "--no-progress"])
+    assert result.exit_code == 2 and not (tmp_path / "none").exists()
+    assert CliRunner().invoke(app, args).exit_code == 0  # free again: the run starts again, as before
+
+
 def test_run_stopped_before_its_first_checkpoint_starts_again(tiny, uninterrupted, tmp_path):
     """Killed before its first checkpoint, a run leaves its case file and snapshots but nothing to resume from:
     --resume says to start it again, and the same command does (the run is deterministic: nothing is lost)."""

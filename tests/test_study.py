@@ -14,7 +14,7 @@ import pytest
 import tomli_w
 from typer.testing import CliRunner
 
-from uprush import study
+from uprush import rundir, study
 from uprush.cli import app
 
 from conftest import TINY
@@ -376,7 +376,7 @@ def test_a_second_study_in_a_store_in_use_is_refused(four, tmp_path):
     import os
 
     out = tmp_path / "s"
-    with study.exclusive(out):
+    with rundir.exclusive(out, "study"):
         res = CliRunner().invoke(app, ["study", str(four), "--out", str(out), "--no-progress", "--only", "HD0.2"])
         assert res.exit_code == 2, res.output
         assert f"another uprush study is running in it (pid {os.getpid()} on " in res.output

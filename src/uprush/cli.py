@@ -111,33 +111,49 @@ def run(
         c, _ = _load(case, set_)
         out = out or Path("runs") / c.name
         try:
-            rundir.claim(out, c, overwrite)
+            rundir.check(out, c, overwrite)  # a directory it refuses is left as it was
         except rundir.AlreadyComplete as err:
             _report_finished(out, str(err))
             return
-        _set_threads(threads)
-        from .model import Model
-        from .simulation import Simulation
-
-        typer.echo(f"uprush: case {c.name} ({c.dim}-D), {_threads()} thread(s), output in {out}")
-        model = Model(c)
-        typer.echo(f"  {model.n_fluid} fluid + {model.n_wall} wall particles, end time {model.resolved.end_time:.3f} s")
-        out.mkdir(parents=True, exist_ok=True)
-        from .output import atomic_write_text
-
-        atomic_write_text(out / rundir.CASE_FILE, c.to_toml())
-        _report(Simulation(model, out_dir=out, progress=progress, checkpoint_every=every).run())
+        with rundir.exclusive(out, log=typer.echo):  # one process per run directory
+            try:
+                rundir.claim(out, c, overwrite)  # again, now that no other run can start here
+            except rundir.AlreadyComplete as err:
+                _report_finished(out, str(err))
+                return
+            _run_new(c, out, every, threads, progress)
 
 
-def _resume(out: Path, every, threads, progress):
+def _run_new(c, out: Path, every, threads, progress):
+    _set_threads(threads)
     from .model import Model
     from .simulation import Simulation
 
+    typer.echo(f"uprush: case {c.name} ({c.dim}-D), {_threads()} thread(s), output in {out}")
+    model = Model(c)
+    typer.echo(f"  {model.n_fluid} fluid + {model.n_wall} wall particles, end time {model.resolved.end_time:.3f} s")
+    out.mkdir(parents=True, exist_ok=True)
+    from .output import atomic_write_text
+
+    atomic_write_text(out / rundir.CASE_FILE, c.to_toml())
+    _report(Simulation(model, out_dir=out, progress=progress, checkpoint_every=every).run())
+
+
+def _resume(out: Path, every, threads, progress):
     ckpt = out / checkpoint.FILENAME
     if not ckpt.exists():
         hint = ("the run stopped before its first checkpoint: start it again with the `uprush run` command "
                 "that began it" if (out / rundir.CASE_FILE).exists() else "was the run started with this uprush?")
         _fail(2, f"--resume {out}: no {checkpoint.FILENAME} there ({hint})")
+    with rundir.exclusive(out, log=typer.echo):  # one process per run directory
+        _resume_held(out, every, threads, progress)
+
+
+def _resume_held(out: Path, every, threads, progress):
+    from .model import Model
+    from .simulation import Simulation
+
+    ckpt = out / checkpoint.FILENAME
     _set_threads(threads)
     version = checkpoint.written_by(ckpt)
     if version != __version__:
@@ -289,7 +305,7 @@ def study(
                 _fail(2, "--report: the bp4 study's report compares with the laboratory data, and none was found; "
                          "give --validation PATH (the folder with the Synolakis 1987 files) or set $UPRUSH_VALIDATION")
         study_mod.check_store(out, spec, dim, where)  # a store it refuses is left as it is, .lock and all
-        with study_mod.exclusive(out, log=typer.echo):  # one study process per store (claim checks it again)
+        with rundir.exclusive(out, "study", log=typer.echo):  # one study process per store (claim checks it again)
             study_mod.claim(out, spec, dim, where)
             typer.echo(f"uprush study {spec.name} ({dim}-D) into {out}")
             if other:

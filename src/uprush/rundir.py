@@ -13,18 +13,28 @@ any work starts, ``claim`` refuses a directory that would lose someone's results
 
 unless ``overwrite`` is given, in which case only the files uprush writes are
 removed (anything else the user keeps there stays).
+
+While a run (or a study, in its store) uses a directory it holds it (``exclusive``),
+so that a second process started there is refused instead of clearing or
+overwriting the first one's files.
 """
 
 from __future__ import annotations
 
+import contextlib
+import fcntl
 import json
+import os
 import shutil
+import socket
 from pathlib import Path
 
 from . import case as case_mod
 from . import checkpoint
 
 CASE_FILE = "case.toml"
+#: held (``exclusive``) by the process running in the directory
+LOCK_FILE = ".lock"
 OUTPUTS = (CASE_FILE, "summary.json", "timeseries.csv", "particles.pvd", "walls.vtu", "paddle.png",
            "last_good.vtu", "profiles.csv", checkpoint.FILENAME)
 OUTPUT_DIRS = ("particles",)
@@ -75,12 +85,43 @@ def resumable(out: Path, st: str | None = None) -> bool:
     return st in ("running", "interrupted") and (Path(out) / checkpoint.FILENAME).exists()
 
 
-def claim(out: Path, case: case_mod.Case, overwrite: bool = False):
-    """Check that ``case`` may run in ``out`` (see the module docstring); clear old outputs if allowed."""
+@contextlib.contextmanager
+def exclusive(out: Path, what: str = "run", log=print):
+    """Hold the directory ``out`` while this process runs (a ``what``: run or study) in it, so that a second one
+    there (another terminal, a job submitted twice) is refused rather than running beside it: an advisory lock on
+    ``out/LOCK_FILE`` (``fcntl.flock``), which the system releases when the process ends, however it ends.
+    ``RunDirError`` names the holder; on a file system without locks the process goes on unlocked, and says so (one
+    whose locks are local to a node, such as NFS mounted with local_lock, cannot refuse a process on another node)."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    with open(out / LOCK_FILE, "a+") as f:
+        try:
+            fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            f.seek(0)
+            holder = f.read().strip() or "another process"
+            raise RunDirError(f"--out {out}: another uprush {what} is running in it ({holder}); wait for it to end "
+                              "or stop it, then run this command again") from None
+        except OSError as err:  # a file system without locks (some network file systems)
+            log(f"  {out}: this file system takes no lock ({err}); a second {what} started here would not be refused")
+        else:
+            f.truncate(0)
+            f.write(f"pid {os.getpid()} on {socket.gethostname()}\n")
+            f.flush()
+        yield
+
+
+def _empty(out: Path) -> bool:
+    return not out.exists() or not any(p.name != LOCK_FILE for p in out.iterdir())
+
+
+def check(out: Path, case: case_mod.Case, overwrite: bool = False):
+    """Raise ``RunDirError`` (``AlreadyComplete``) if ``case`` may not run in ``out`` (see the module docstring);
+    read only, so that a directory it refuses is left as it was."""
     out = Path(out)
     if out.exists() and not out.is_dir():
         raise RunDirError(f"--out {out}: is a file, not a directory")
-    if not out.exists() or not any(out.iterdir()):
+    if _empty(out):
         return
     if not overwrite:
         old_file = out / CASE_FILE
@@ -105,7 +146,13 @@ def claim(out: Path, case: case_mod.Case, overwrite: bool = False):
         if st == "failed":
             raise RunDirError(f"--out {out}: holds a failed run of this case (summary.json says where and why); "
                               "pass --overwrite to run it again")
-    clear(out)
+
+
+def claim(out: Path, case: case_mod.Case, overwrite: bool = False):
+    """``check``, then clear the old outputs; run it while holding ``out`` (``exclusive``)."""
+    check(out, case, overwrite)
+    if not _empty(Path(out)):
+        clear(out)
 
 
 def clear(out: Path):

@@ -31,17 +31,13 @@ their checkpoint.
 
 from __future__ import annotations
 
-import contextlib
-import fcntl
 import fnmatch
 import functools
 import hashlib
 import itertools
 import json
 import math
-import os
 import re
-import socket
 import tomllib
 from dataclasses import dataclass, field
 from importlib import resources
@@ -58,8 +54,6 @@ from .linear_runup import linear_runup
 from .runup import rest_referenced
 
 STUDY_FILE = "study.toml"
-#: held (``exclusive``) by the process running a study in the store
-LOCK_FILE = ".lock"
 TABLE_COLUMNS = [
     "label", "group", "realisation", "refined", "key", "status", "dim", "H_over_D", "beta_deg", "depth_m", "spacing_m",
     "viscosity", "n_fluid", "n_wall",
@@ -456,7 +450,7 @@ def check_store(out: Path, spec: StudySpec, dim: int, where: Path | None = None)
                               f"with {values(after)} it plans other cases, and those would leave its table and "
                               f"report: choose another directory, or --set the store's values (--resolve runs a "
                               f"case the spacing cannot resolve at a finer one in the same store)"])
-    elif out.exists() and any(p.name != LOCK_FILE for p in out.iterdir()):
+    elif out.exists() and any(p.name != rundir.LOCK_FILE for p in out.iterdir()):
         raise StudyError([f"--out {out}: is not empty and holds no uprush study; choose another directory"])
 
 
@@ -470,33 +464,6 @@ def _dropped(out: Path, old: StudySpec, new: StudySpec, dim: int, where: Path | 
     keys = {p.key for p in plan(new, dim, where).cases}
     return [p.label for p in plan(old, dim, out).cases
             if p.key not in keys and case_status(case_dir(out, p)) == "done"]
-
-
-@contextlib.contextmanager
-def exclusive(out: Path, log=print):
-    """Hold the store ``out`` while this process runs a study in it, so that a second study there (another
-    terminal, a job submitted twice) is refused rather than running the same cases in the same directories: an
-    advisory lock on ``out/LOCK_FILE`` (``fcntl.flock``), which the system releases when the process ends, however it
-    ends.  ``StudyError`` names the holder; on a file system without locks the study goes on unlocked, and says so
-    (a file system whose locks are local to one node, such as NFS mounted with local_lock, cannot refuse a study
-    run from another node)."""
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    with open(out / LOCK_FILE, "a+") as f:
-        try:
-            fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except BlockingIOError:
-            f.seek(0)
-            holder = f.read().strip() or "another process"
-            raise StudyError([f"--out {out}: another uprush study is running in it ({holder}); wait for it to end "
-                              "or stop it, then run this command again"]) from None
-        except OSError as err:  # a file system without locks (some network file systems)
-            log(f"  {out}: this file system takes no lock ({err}); a second study started here would not be refused")
-        else:
-            f.truncate(0)
-            f.write(f"pid {os.getpid()} on {socket.gethostname()}\n")
-            f.flush()
-        yield
 
 
 def claim(out: Path, spec: StudySpec, dim: int, where: Path | None = None):

@@ -246,11 +246,11 @@ def test_a_second_run_in_a_directory_in_use_is_refused(tiny, uninterrupted, tmp_
         stamps = {p: p.stat().st_mtime_ns for p in out.rglob("*") if p.is_file()}
         result = CliRunner().invoke(app, args)
         assert result.exit_code == 2, result.output
-        assert f"another uprush run is running in it (pid {os.getpid()} on " in result.output
+        assert f"another uprush process is running in it (uprush run, pid {os.getpid()} on " in result.output
         assert {p: p.stat().st_mtime_ns for p in out.rglob("*") if p.is_file()} == stamps
     with rundir.exclusive(uninterrupted):
         result = CliRunner().invoke(app, ["run", "--resume", str(uninterrupted), "--no-progress"])
-        assert result.exit_code == 2 and "another uprush run is running in it" in result.output
+        assert result.exit_code == 2 and "another uprush process is running in it (uprush run," in result.output
     result = CliRunner().invoke(app, ["run", "--resume", str(tmp_path / "none"), "--no-progress"])
     assert result.exit_code == 2 and not (tmp_path / "none").exists()
     assert CliRunner().invoke(app, args).exit_code == 0  # free again: the run starts again, as before

@@ -379,11 +379,20 @@ def test_a_second_study_in_a_store_in_use_is_refused(four, tmp_path):
     with rundir.exclusive(out, "study"):
         res = CliRunner().invoke(app, ["study", str(four), "--out", str(out), "--no-progress", "--only", "HD0.2"])
         assert res.exit_code == 2, res.output
-        assert f"another uprush study is running in it (pid {os.getpid()} on " in res.output
+        assert f"another uprush process is running in it (uprush study, pid {os.getpid()} on " in res.output
         assert not (out / study.STUDY_FILE).exists() and not (out / "cases").exists()
     res = CliRunner().invoke(app, ["study", str(four), "--out", str(out), "--no-progress", "--only", "HD0.2",
                                    "--workers", "1"])
     assert res.exit_code == 0, res.output
+    spec, where = study.load(four)
+    p = next(q for q in study.plan(spec, 2, where).cases if q.label == "HD0.25")
+    held = study.case_dir(out, p)
+    with rundir.exclusive(held):  # a user's `uprush run --resume` of this case, say: the study leaves it alone
+        res = CliRunner().invoke(app, ["study", str(four), "--out", str(out), "--no-progress", "--only", "HD0.25",
+                                       "--workers", "1"])
+        assert res.exit_code == 1, res.output
+        assert "HD0.25: not run: --out " in res.output and "(uprush run, pid " in res.output
+        assert "NOT FINISHED: HD0.25" in res.output and [f.name for f in held.iterdir()] == [".lock"]
     theirs = tmp_path / "theirs"  # a folder of someone's files: refused, and left as it was
     theirs.mkdir()
     (theirs / "notes.txt").write_text("mine")

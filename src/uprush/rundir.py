@@ -87,8 +87,8 @@ def resumable(out: Path, st: str | None = None) -> bool:
 
 @contextlib.contextmanager
 def exclusive(out: Path, what: str = "run", log=print):
-    """Hold the directory ``out`` while this process runs (a ``what``: run or study) in it, so that a second one
-    there (another terminal, a job submitted twice) is refused rather than running beside it: an advisory lock on
+    """Hold the directory ``out`` while this process runs (a ``what``: run, study or study case) in it, so that a
+    second one there (another terminal, a job submitted twice) is refused rather than running beside it: a lock on
     ``out/LOCK_FILE`` (``fcntl.flock``), which the system releases when the process ends, however it ends.
     ``RunDirError`` names the holder; on a file system without locks the process goes on unlocked, and says so (one
     whose locks are local to a node, such as NFS mounted with local_lock, cannot refuse a process on another node)."""
@@ -99,14 +99,14 @@ def exclusive(out: Path, what: str = "run", log=print):
             fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except BlockingIOError:
             f.seek(0)
-            holder = f.read().strip() or "another process"
-            raise RunDirError(f"--out {out}: another uprush {what} is running in it ({holder}); wait for it to end "
-                              "or stop it, then run this command again") from None
+            holder = f.read().strip() or "holder unknown"
+            raise RunDirError(f"--out {out}: another uprush process is running in it ({holder}); wait for it to "
+                              "end or stop it, then run this command again") from None
         except OSError as err:  # a file system without locks (some network file systems)
             log(f"  {out}: this file system takes no lock ({err}); a second {what} started here would not be refused")
         else:
             f.truncate(0)
-            f.write(f"pid {os.getpid()} on {socket.gethostname()}\n")
+            f.write(f"uprush {what}, pid {os.getpid()} on {socket.gethostname()}\n")
             f.flush()
         yield
 

@@ -46,18 +46,28 @@ STOP_WAIT_S = 300.0
 def run_case(case_toml: str, directory: str, threads: int, checkpoint_every: str = "2min",
              stop_file: str | None = None) -> dict:
     """Run (or resume) one case in ``directory``; never raises for a failing case.  Once ``stop_file`` exists the
-    case stops at its next step with a checkpoint (status ``interrupted``; a case not yet started does not start)."""
+    case stops at its next step with a checkpoint (status ``interrupted``; a case not yet started does not start).
+    The case holds its directory while it runs (``rundir.exclusive``): one that another process holds is not run."""
+    d = Path(directory)
+    if study_mod.case_status(d) == "done":  # dask recomputing a result a dead worker held: the files have it
+        return finished_result(d)
+    if stop_file and Path(stop_file).exists():
+        return {"status": "interrupted", "error": "the study was stopped before this case started"}
+    try:
+        with rundir.exclusive(d, "study case", log=logging.getLogger("uprush.case").warning):
+            return _run_held(d, case_toml, threads, checkpoint_every, stop_file)
+    except rundir.RunDirError as err:  # a user's `uprush run --resume` of this very case, say
+        return {"status": "interrupted", "error": f"not run: {err}"}
+
+
+def _run_held(d: Path, case_toml: str, threads: int, checkpoint_every: str, stop_file: str | None) -> dict:
+    """``run_case`` in the case directory ``d``, which this process holds."""
     import numba
 
     from . import case as case_mod
     from .model import Model
     from .simulation import InstabilityError, Interrupted, Simulation
 
-    d = Path(directory)
-    if study_mod.case_status(d) == "done":  # dask recomputing a result a dead worker held: the files have it
-        return finished_result(d)
-    if stop_file and Path(stop_file).exists():
-        return {"status": "interrupted", "error": "the study was stopped before this case started"}
     numba.set_num_threads(max(1, min(threads, numba.config.NUMBA_NUM_THREADS)))
     every = checkpoint.Every.parse(checkpoint_every)
     watch = None
@@ -247,6 +257,7 @@ def run(out: Path, plan: study_mod.Plan, opts: ClusterOptions, checkpoint_every:
                 fut.release()  # else a worker that dies later takes the result with it and dask runs the case again
                 msg = (f"R/D = {output.number(res['R_over_D'])}, breaking {res['breaking']}"
                        if res["status"] == "completed"
+                       else str(res.get("error")) if res["status"] == "interrupted"
                        else f"FAILED: {res.get('error')}")
                 log(f"  [{i}/{len(todo)}] {p.label}: {msg}  ({time.perf_counter() - start:.0f} s)")
                 returned.add(p.key)

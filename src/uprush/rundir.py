@@ -111,7 +111,9 @@ def exclusive(out: Path, what: str = "run", log=print):
         yield
 
 
-def _empty(out: Path) -> bool:
+def empty(out: Path) -> bool:
+    """``out`` does not exist or holds nothing but its ``LOCK_FILE``."""
+    out = Path(out)
     return not out.exists() or not any(p.name != LOCK_FILE for p in out.iterdir())
 
 
@@ -121,7 +123,7 @@ def check(out: Path, case: case_mod.Case, overwrite: bool = False):
     out = Path(out)
     if out.exists() and not out.is_dir():
         raise RunDirError(f"--out {out}: is a file, not a directory")
-    if _empty(out):
+    if empty(out):
         return
     if not overwrite:
         old_file = out / CASE_FILE
@@ -151,8 +153,7 @@ def check(out: Path, case: case_mod.Case, overwrite: bool = False):
 def claim(out: Path, case: case_mod.Case, overwrite: bool = False):
     """``check``, then clear the old outputs; run it while holding ``out`` (``exclusive``)."""
     check(out, case, overwrite)
-    if not _empty(Path(out)):
-        clear(out)
+    clear(out)
 
 
 def clear(out: Path):

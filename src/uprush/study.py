@@ -450,7 +450,7 @@ def check_store(out: Path, spec: StudySpec, dim: int, where: Path | None = None)
                               f"with {values(after)} it plans other cases, and those would leave its table and "
                               f"report: choose another directory, or --set the store's values (--resolve runs a "
                               f"case the spacing cannot resolve at a finer one in the same store)"])
-    elif out.exists() and any(p.name != rundir.LOCK_FILE for p in out.iterdir()):
+    elif not rundir.empty(out):
         raise StudyError([f"--out {out}: is not empty and holds no uprush study; choose another directory"])
 
 

@@ -23,12 +23,12 @@ from __future__ import annotations
 
 import json
 import logging
-from asyncio import CancelledError
 import math
 import os
 import threading
 import time
 import traceback
+from asyncio import CancelledError
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -95,7 +95,7 @@ def _run_held(d: Path, case_toml: str, threads: int, checkpoint_every: str, stop
     finally:
         if watch:
             watch.close()
-    return {k: s.get(k) for k in RESULT_KEYS}
+    return _result(s)
 
 
 class _StopWatch:
@@ -119,10 +119,14 @@ class _StopWatch:
         self.thread.join()
 
 
+def _result(summary: dict) -> dict:
+    """What ``run_case`` returns of a case's summary."""
+    return {k: summary.get(k) for k in RESULT_KEYS}
+
+
 def finished_result(d: Path) -> dict:
     """What ``run_case`` returns, read from a finished case's ``summary.json``."""
-    s = json.loads((Path(d) / "summary.json").read_text())
-    return {k: s.get(k) for k in RESULT_KEYS}
+    return _result(json.loads((Path(d) / "summary.json").read_text()))
 
 
 class _ProgressLog:
@@ -295,7 +299,7 @@ def _stop_running_cases(stop: Path, outstanding: list, log):
     log("  stopping: each running case stops at its next step with a checkpoint (Ctrl-C again to stop at once)")
     try:
         wait(outstanding, timeout=STOP_WAIT_S)
-    except (KeyboardInterrupt, TimeoutError, CancelledError, Exception) as err:  # noqa: BLE001 - the study stops
+    except (KeyboardInterrupt, CancelledError, Exception) as err:  # noqa: BLE001 - timeout or not, the study stops
         why = "" if isinstance(err, KeyboardInterrupt) else f" ({type(err).__name__}: {err})"
         log(f"  not waiting any longer{why}: a case still running resumes from its last periodic checkpoint")
 
